@@ -1,0 +1,32 @@
+"""What each subcommand does, as one importable function (for notebooks and scripts).
+
+Example
+-------
+>>> from afms_cli import api
+>>> run = api.beam1d("configs/table3-3-initial.yaml")
+>>> run.result["v_max_um_s"], run.run_dir
+>>> run.table("response").plot(x="f_Hz", y="v_um_s")
+
+Each function validates the case, answers it from the run store if it is there (run.cached is then
+True) or solves it and writes its run folder, and returns a runs.RunResult. Errors are raised as
+afms_cli.errors.CaseError (bad input) and SolverError (a failed solve); nothing is written then.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable
+
+from afms_cli.runs import RunResult, run
+
+
+def head(case: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
+         progress: Callable[[str], None] | None = None) -> RunResult:
+    """Head heave and pitch amplitudes from the acoustic drive (Sec 3.2, Eq 3.1-3.3)."""
+    return run("head", case, runs_root=runs_root, force=force, progress=progress)
+
+
+def beam1d(case: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
+           progress: Callable[[str], None] | None = None) -> RunResult:
+    """The 1D beam swimmer of Chapter 3: velocity, motility, resonances, profile, transient."""
+    return run("beam1d", case, runs_root=runs_root, force=force, progress=progress)

@@ -1,0 +1,1 @@
+"""Case files: pydantic models, quantities with units, loading and expansion of scans and series."""

@@ -1,0 +1,393 @@
+"""Reading case files: YAML -> validated cases, with scans and series expanded into points.
+
+A case file may carry, beside its sections,
+
+* ``series``: a list of ``{label, set: {dotted.path: value}}``, one line of a plot each;
+* ``scan``: ``{parameter: dotted.path, values: [..] | {start, stop, num, spacing}}``, a one-parameter scan.
+
+The base case, each series override and each scan value are applied to the raw mapping before it
+is validated, so every point is a complete case checked by the same models. Problems are raised as
+one CaseError listing one line per problem, each naming its field.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, Field, ValidationError
+
+from afms_cli.cases.models import Section
+from afms_cli.errors import CaseError
+
+#: Keys a case file may carry beside its model's sections.
+EXPANSION_KEYS = ("scan", "series")
+#: Most points a scan x series may expand to (a sweep is the tool for more).
+MAX_POINTS = 100_000
+
+
+class RangeSpec(Section):
+    """Evenly spaced scan values between two quantities of the same unit."""
+
+    start: str | float
+    stop: str | float
+    num: int = Field(ge=2, le=MAX_POINTS)
+    spacing: Literal["linear", "log"] = "linear"
+
+
+class Scan(Section):
+    """A one-parameter scan over a dotted field path."""
+
+    parameter: str
+    values: list[str | float] | RangeSpec
+
+
+class SeriesMember(Section):
+    """One line of a plot: overrides applied to the base case."""
+
+    label: str
+    set: dict[str, Any] = Field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class CasePoint:
+    """One fully specified case of a run.
+
+    Attributes
+    ----------
+    series : str or None
+        Label of the series it belongs to.
+    scan_value : float, str or None
+        Value of the scanned parameter in its canonical unit (a preset name for a text field).
+    case : BaseModel
+        The validated case.
+    """
+
+    series: str | None
+    scan_value: float | str | None
+    case: BaseModel
+
+
+@dataclass(frozen=True)
+class LoadedCase:
+    """A case file, validated and expanded.
+
+    Attributes
+    ----------
+    points : list of CasePoint
+    scan_parameter, scan_unit : str or None
+    base : BaseModel
+        The case without scan and series.
+    """
+
+    points: list[CasePoint]
+    scan_parameter: str | None
+    scan_unit: str | None
+    base: BaseModel
+
+    def normalised(self) -> dict:
+        """The normalised case: the base, and what the scan and series change, in canonical units."""
+        out: dict[str, Any] = {"case": self.base.model_dump(mode="json", exclude_none=True)}
+        if any(point.series is not None for point in self.points):
+            out["series"] = sorted({p.series for p in self.points}, key=[p.series for p in self.points].index)
+        if self.scan_parameter is not None:
+            values = []
+            for point in self.points:
+                if point.scan_value not in values:
+                    values.append(point.scan_value)
+            out["scan"] = {"parameter": self.scan_parameter, "unit": self.scan_unit, "values": values}
+        out["points"] = [point.case.model_dump(mode="json", exclude_none=True) for point in self.points]
+        return out
+
+
+class _UniqueKeyLoader:
+    """Builds a yaml SafeLoader subclass that refuses duplicate keys (PyYAML keeps the last silently)."""
+
+    @staticmethod
+    def make():
+        import yaml
+
+        class Loader(yaml.SafeLoader):
+            pass
+
+        def construct_mapping(loader, node, deep=False):
+            mapping = {}
+            for key_node, value_node in node.value:
+                key = loader.construct_object(key_node, deep=deep)
+                if key in mapping:
+                    raise CaseError(f"line {key_node.start_mark.line + 1}: key {key!r} appears twice")
+                mapping[key] = loader.construct_object(value_node, deep=deep)
+            return mapping
+
+        Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, construct_mapping)
+        return Loader
+
+
+def read_yaml(path: str | Path) -> dict:
+    """The mapping in a YAML file; CaseError if it cannot be read or is not a mapping."""
+    import yaml
+
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as error:
+        raise CaseError(f"cannot read the case file ({error.strerror})", source=str(path)) from None
+    try:
+        data = yaml.load(text, Loader=_UniqueKeyLoader.make())  # noqa: S506 - SafeLoader subclass
+    except CaseError as error:
+        raise CaseError(error.problems, source=str(path)) from None
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        where = f"line {mark.line + 1}: " if mark is not None else ""
+        problem = getattr(error, "problem", None) or str(error)
+        raise CaseError(f"not valid YAML: {where}{problem}", source=str(path)) from None
+    if not isinstance(data, dict):
+        raise CaseError("a case file must be a mapping of sections (fluid:, flagellum:, ...)", source=str(path))
+    return data
+
+
+def _type_tags() -> set[str]:
+    names = set()
+    stack = [Section]
+    while stack:
+        cls = stack.pop()
+        names.add(cls.__name__)
+        stack.extend(cls.__subclasses__())
+    return names | {"coefficients", "prescribed", "preset"}
+
+
+_TYPE_TOKEN = re.compile(r"^(int|float|str|bool|none|literal\[.*\]|function-.*|list\[.*\]|dict\[.*\]|union\[.*\])$")
+
+
+def format_validation_error(error: ValidationError, prefix: str = "", model_cls=None) -> list[str]:
+    """One line per problem, '<dotted.field>: <message>', from a pydantic ValidationError.
+
+    With `model_cls`, an unknown key's line lists the keys allowed where it stands.
+    """
+    tags = _type_tags()
+    by_location: dict[str, list[str]] = {}
+    inputs: dict[str, Any] = {}
+    for item in error.errors():
+        parts = [str(p) for p in item["loc"] if not (isinstance(p, str) and (p in tags or _TYPE_TOKEN.match(p)))]
+        location = ".".join(parts) if parts else "(case)"
+        if prefix:
+            location = f"{prefix}.{location}" if parts else prefix
+        kind = item["type"]
+        if kind == "extra_forbidden":
+            message = "unknown key"
+            if model_cls is not None:
+                classes, _ = _classes_at(model_cls, parts[:-1])
+                known = sorted({name for cls in classes for name in cls.model_fields})
+                if len(parts) == 1:
+                    known = sorted(known + list(EXPANSION_KEYS))
+                if known:
+                    message += f" (allowed here: {', '.join(known)})"
+        elif kind == "missing":
+            message = "missing (required)"
+        else:
+            message = re.sub(r"^(Value error|Assertion failed), ", "", item["msg"])
+        by_location.setdefault(location, [])
+        if message not in by_location[location]:
+            by_location[location].append(message)
+        inputs.setdefault(location, item.get("input"))
+    lines = []
+    for location, messages in by_location.items():
+        if len(messages) == 1:
+            lines.append(f"{location}: {messages[0]}")
+        else:
+            lines.append(f"{location}: invalid value {inputs[location]!r} ({'; or '.join(messages)})")
+    return lines
+
+
+def _set_path(mapping: dict, path: str, value: Any) -> None:
+    keys = path.split(".")
+    node = mapping
+    for key in keys[:-1]:
+        child = node.get(key)
+        if child is None:
+            child = node[key] = {}
+        if not isinstance(child, dict):
+            raise CaseError(f"{path}: '{key}' is not a section here, cannot set '{path}'")
+        node = child
+    node[keys[-1]] = value
+
+
+def _get_path(model: BaseModel, path: str) -> Any:
+    node: Any = model
+    for key in path.split("."):
+        node = getattr(node, key, None)
+        if node is None:
+            return None
+    return node
+
+
+def _model_classes(annotation) -> list[type[BaseModel]]:
+    """The pydantic models inside a field annotation (through Optional, Union, Annotated)."""
+    import typing
+
+    classes, pending = [], [annotation]
+    while pending:
+        item = pending.pop()
+        if isinstance(item, type) and issubclass(item, BaseModel):
+            classes.append(item)
+        else:
+            pending.extend(typing.get_args(item))
+    return classes
+
+
+def _classes_at(model_cls: type[BaseModel], keys: list[str]) -> tuple[list[type[BaseModel]], str | None]:
+    """Section classes reached by following `keys`; and the first key that is not a field, if any."""
+    classes = [model_cls]
+    for key in keys:
+        annotations = [cls.model_fields[key].annotation for cls in classes if key in cls.model_fields]
+        if not annotations:
+            return classes, key
+        classes = [cls for annotation in annotations for cls in _model_classes(annotation)]
+    return classes, None
+
+
+def _check_path(model_cls: type[BaseModel], path: str, where: str) -> None:
+    """CaseError unless `path` names a field of `model_cls` (through nested sections and unions)."""
+    classes, bad_key = _classes_at(model_cls, path.split("."))
+    if bad_key is not None:
+        known = sorted({name for cls in classes for name in cls.model_fields})
+        raise CaseError(f"{where}: unknown field '{path}' ('{bad_key}' is not one of: {', '.join(known)})")
+
+
+def _scan_values(scan: Scan) -> list[Any]:
+    import numpy as np
+
+    from afms_cli.units import unit_registry
+
+    if isinstance(scan.values, list):
+        if not scan.values:
+            raise CaseError("scan.values: empty")
+        return list(scan.values)
+    spec = scan.values
+    registry = unit_registry()
+    try:
+        start = registry.Quantity(spec.start) if isinstance(spec.start, str) else registry.Quantity(float(spec.start))
+        stop = registry.Quantity(spec.stop) if isinstance(spec.stop, str) else registry.Quantity(float(spec.stop))
+    except Exception as error:  # pint raises several kinds
+        raise CaseError(f"scan.values: cannot read start/stop ({error})") from None
+    if not isinstance(start, registry.Quantity):
+        start = registry.Quantity(float(start))
+    if not isinstance(stop, registry.Quantity):
+        stop = registry.Quantity(float(stop))
+    if start.dimensionality != stop.dimensionality:
+        raise CaseError(f"scan.values: start ({spec.start}) and stop ({spec.stop}) have different units")
+    start, stop = start.to_base_units(), stop.to(start.to_base_units().units)
+    if spec.spacing == "log":
+        if not (start.magnitude > 0 and stop.magnitude > 0):
+            raise CaseError("scan.values: log spacing needs start and stop > 0")
+        grid = np.geomspace(start.magnitude, stop.magnitude, spec.num)
+    else:
+        grid = np.linspace(start.magnitude, stop.magnitude, spec.num)
+    unit = f"{start.units:~}" if not start.dimensionless else ""
+    return [f"{float(value)!r} {unit}" if unit else float(value) for value in grid]
+
+
+def load_case(source: str | Path | dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...] = ()) -> LoadedCase:
+    """Validate a case file (or mapping) against `model_cls` and expand its scan and series.
+
+    Parameters
+    ----------
+    source : path or dict
+        The case file, or its mapping.
+    model_cls : pydantic model class
+        The command's case model.
+    ignore_sections : tuple of str
+        Top-level sections other commands use, dropped without error (e.g. `head` ignores
+        `flagellum`).
+
+    Returns
+    -------
+    LoadedCase
+
+    Raises
+    ------
+    CaseError
+        One line per problem, each naming the field.
+    """
+    origin = None if isinstance(source, dict) else str(source)
+    raw = copy.deepcopy(source) if isinstance(source, dict) else read_yaml(source)
+    try:
+        return _load(raw, model_cls, ignore_sections)
+    except CaseError as error:
+        raise CaseError(error.problems, source=origin) from None
+
+
+def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...]) -> LoadedCase:
+    raw = {key: value for key, value in raw.items() if key not in ignore_sections}
+    expansion = {key: raw.pop(key) for key in EXPANSION_KEYS if key in raw}
+    try:
+        scan = Scan.model_validate(expansion["scan"]) if "scan" in expansion else None
+        series_list = [SeriesMember.model_validate(item) for item in expansion.get("series") or []]
+        if "series" in expansion and not isinstance(expansion["series"], list):
+            raise CaseError("series: must be a list of {label, set}")
+    except ValidationError as error:
+        key = "scan" if "scan" in expansion and not isinstance(expansion.get("scan"), Scan) else "series"
+        raise CaseError(format_validation_error(error, prefix=key)) from None
+    if "series" in expansion and not series_list:
+        raise CaseError("series: empty")
+    labels = [member.label for member in series_list]
+    if len(set(labels)) != len(labels):
+        raise CaseError("series: labels must be distinct")
+    if scan is not None:
+        _check_path(model_cls, scan.parameter, "scan.parameter")
+    for member in series_list:
+        for path in member.set:
+            _check_path(model_cls, path, f"series '{member.label}'")
+
+    base = _validate(raw, model_cls, "")
+    values = _scan_values(scan) if scan is not None else [None]
+    if len(values) * max(1, len(series_list)) > MAX_POINTS:
+        raise CaseError(f"scan x series expands to more than {MAX_POINTS} points; use afms sweep")
+    points = []
+    scan_unit = None
+    for member in series_list or [None]:
+        variant = copy.deepcopy(raw)
+        if member is not None:
+            for path, value in member.set.items():
+                _set_path(variant, path, value)
+        for value in values:
+            point_raw = variant
+            where = f"series '{member.label}'" if member is not None else ""
+            if scan is not None:
+                point_raw = copy.deepcopy(variant)
+                _set_path(point_raw, scan.parameter, value)
+                where = f"{where}, {scan.parameter} = {value}".lstrip(", ")
+            case = _validate(point_raw, model_cls, where)
+            scan_value = None
+            if scan is not None:
+                scan_value, scan_unit = _scan_readback(case, scan.parameter)
+            points.append(CasePoint(series=member.label if member else None, scan_value=scan_value, case=case))
+    return LoadedCase(points=points, scan_parameter=scan.parameter if scan else None, scan_unit=scan_unit, base=base)
+
+
+def _scan_readback(case: BaseModel, path: str) -> tuple[Any, str | None]:
+    """The scanned field's value in its canonical unit, and that unit, from the validated case."""
+    parent_path, _, leaf = path.rpartition(".")
+    parent = _get_path(case, parent_path) if parent_path else case
+    dumped = parent.model_dump(mode="json").get(leaf) if isinstance(parent, BaseModel) else None
+    value = getattr(parent, leaf, None)
+    if isinstance(value, BaseModel):
+        value = getattr(value, "preset", None) or str(dumped)
+        return value, None
+    if isinstance(dumped, str) and isinstance(value, float):
+        unit = dumped.split(" ", 1)[1] if " " in dumped else None
+        return value, unit
+    return value, None
+
+
+def _validate(raw: dict, model_cls: type[BaseModel], where: str) -> BaseModel:
+    try:
+        return model_cls.model_validate(raw)
+    except ValidationError as error:
+        lines = format_validation_error(error, model_cls=model_cls)
+        if where:
+            lines = [f"[{where}] {line}" for line in lines]
+        raise CaseError(lines) from None

@@ -1,0 +1,118 @@
+"""The `afms` command line: parses arguments, calls afms_cli.runs.run, turns exceptions into exit codes.
+
+Exit codes: 0 done (warnings allowed); 1 a solver failed; 2 bad input or a command not built yet;
+130 interrupted. With --json, stdout carries one JSON object and nothing else; messages go to stderr.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import typer
+
+from afms_cli.errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_SOLVER_FAILED
+from afms_cli.registry import SOLVERS
+
+#: Headline keys printed (in this order) by the human-readable output, when present.
+SHOWN_KEYS = ("p_Pa", "y0a_m", "theta0a_rad", "A_acou_m", "f_Hz", "v_um_s", "V_cs_1e6", "c_bar", "efficiency",
+              "Sp", "omega_ns", "v_max_um_s", "f_at_max_Hz")
+
+app = typer.Typer(
+    name="afms",
+    help="Predict how artificial flagellated micro-swimmers move and steer (thesis models, cached runs).",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+
+
+def _stderr(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path) -> int:
+    from afms_cli.errors import CaseError, NotBuiltError, SolverError
+    from afms_cli.runs import run
+
+    started = time.perf_counter()
+    try:
+        result = run(command, case, runs_root=runs, force=force, progress=_stderr)
+    except CaseError as error:
+        for line in error.lines():
+            _stderr(f"error: {line}")
+        return EXIT_BAD_INPUT
+    except NotBuiltError as error:
+        _stderr(f"error: {error}")
+        return EXIT_BAD_INPUT
+    except SolverError as error:
+        _stderr(f"error: {error}")
+        return EXIT_SOLVER_FAILED
+    except KeyboardInterrupt:
+        _stderr("interrupted; nothing was written")
+        return 130
+    except Exception as error:  # noqa: BLE001 - last line of defence: a message, not a traceback
+        if os.environ.get("AFMS_DEBUG"):
+            raise
+        _stderr(f"error: internal error in afms {command}: {type(error).__name__}: {error} "
+                "(set AFMS_DEBUG=1 for the traceback)")
+        return EXIT_SOLVER_FAILED
+    for warning in result.warnings:
+        _stderr(f"warning: [{warning['bound']}] {warning['message']}")
+    if as_json:
+        print(json.dumps(result.payload(), allow_nan=False))
+        return EXIT_OK
+    elapsed = time.perf_counter() - started
+    how = "answered from the run store" if result.cached else f"computed in {elapsed:.2f} s"
+    print(f"afms {command}: {how}: {result.run_dir}")
+    shown = [f"{key} = {result.result[key]:.6g}" for key in SHOWN_KEYS
+             if isinstance(result.result.get(key), (int, float))]
+    if shown:
+        print("  " + ", ".join(shown))
+    if result.result.get("peaks"):
+        print(f"  {len(result.result['peaks'])} peaks located (see peaks.parquet)")
+    if result.summary.get("plots"):
+        print(f"  plots: {', '.join(result.summary['plots'])}")
+    return EXIT_OK
+
+
+def _register_built(name: str) -> None:
+    entry = SOLVERS[name]
+
+    def command(
+        case: Path = typer.Argument(..., help="Case file (YAML).", show_default=False),
+        as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout, nothing else."),
+        force: bool = typer.Option(False, "--force", help="Recompute even if the run store has this case."),
+        runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
+    ) -> None:
+        raise typer.Exit(_run(name, case, as_json, force, runs))
+
+    app.command(name, help=entry.summary)(command)
+
+
+def _register_pending(name: str) -> None:
+    entry = SOLVERS[name]
+
+    def command(ctx: typer.Context) -> None:
+        _stderr(f"afms {name}: not built yet (issue #{entry.issue})")
+        raise typer.Exit(EXIT_BAD_INPUT)
+
+    app.command(name, help=f"{entry.summary} [not built yet]",
+                context_settings={"allow_extra_args": True, "ignore_unknown_options": True})(command)
+
+
+def build_app() -> typer.Typer:
+    """Register every command of the registry on the app (idempotent)."""
+    if not app.registered_commands:
+        for name, entry in SOLVERS.items():
+            (_register_built if entry.built else _register_pending)(name)
+    return app
+
+
+def main() -> None:
+    """Console entry point `afms`."""
+    build_app()()

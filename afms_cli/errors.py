@@ -1,0 +1,41 @@
+"""Exceptions raised by afms's library code; only the CLI turns them into messages and exit codes."""
+
+from __future__ import annotations
+
+#: Exit codes of the command line (documented in the README).
+EXIT_OK = 0
+EXIT_SOLVER_FAILED = 1
+EXIT_BAD_INPUT = 2
+
+
+class AfmsError(Exception):
+    """Base class of afms's errors."""
+
+
+class CaseError(AfmsError):
+    """A case file that cannot be run: unknown key, wrong unit, impossible value (exit code 2).
+
+    Parameters
+    ----------
+    problems : list of str
+        One line per problem, each naming the field, e.g. 'flagellum.length: must be > 0'.
+    source : str, optional
+        The file the case came from.
+    """
+
+    def __init__(self, problems: list[str] | str, source: str | None = None):
+        self.problems = [problems] if isinstance(problems, str) else list(problems)
+        self.source = source
+        super().__init__("; ".join(self.problems))
+
+    def lines(self) -> list[str]:
+        prefix = f"{self.source}: " if self.source else ""
+        return [f"{prefix}{problem}" for problem in self.problems]
+
+
+class SolverError(AfmsError):
+    """A solver that failed or produced non-finite results (exit code 1); names the case's parameters."""
+
+
+class NotBuiltError(AfmsError):
+    """A subcommand of the design card that is not implemented yet (exit code 2)."""

@@ -1,0 +1,59 @@
+"""Shared plotting helpers: a headless figure, display units, saving atomically."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+#: (canonical unit, threshold, display unit, factor): values above threshold are shown in display units.
+DISPLAY_UNITS = (
+    ("m", 0.0, "um", 1e6),
+    ("Hz", 1e5, "MHz", 1e-6),
+    ("Pa", 1e5, "MPa", 1e-6),
+)
+
+
+def figure(width: float = 6.4, height: float = 4.2):
+    """A new figure and axes on the Agg backend (no display needed)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt.subplots(figsize=(width, height), constrained_layout=True)
+
+
+def display_unit(unit: str | None, values) -> tuple[str, float]:
+    """(unit label, factor) for showing values given in a canonical unit."""
+    import numpy as np
+
+    if not unit:
+        return "", 1.0
+    largest = float(np.nanmax(np.abs(values))) if len(values) else 0.0
+    for canonical, threshold, shown, factor in DISPLAY_UNITS:
+        if unit == canonical and largest >= threshold:
+            return shown, factor
+    return unit, 1.0
+
+
+def legend_if_labelled(ax, **kwargs) -> None:
+    """Draw a legend only when some artist carries a label."""
+    if ax.get_legend_handles_labels()[1]:
+        ax.legend(**kwargs)
+
+
+def save(fig, folder: Path, name: str) -> str:
+    """Save a figure as PNG in folder (atomically) and close it; returns the file name."""
+    import matplotlib.pyplot as plt
+
+    path = Path(folder) / name
+    handle, temporary = tempfile.mkstemp(prefix=f".{name}.", suffix=".png", dir=folder)
+    os.close(handle)
+    try:
+        fig.savefig(temporary, dpi=130)
+        os.replace(temporary, path)
+    finally:
+        Path(temporary).unlink(missing_ok=True)
+        plt.close(fig)
+    return name

@@ -1,0 +1,70 @@
+"""The command registry: one entry per subcommand of the design card (cases, solver, plots).
+
+Entries name their modules as strings so that looking a command up (for `afms --help`, or for a
+cached answer) imports neither numpy nor scipy. Adding a model means adding one entry here.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class SolverEntry:
+    """How a subcommand is run.
+
+    Attributes
+    ----------
+    name : str
+        Subcommand name.
+    summary : str
+        One line for `afms --help`.
+    case_model : str or None
+        'module:Class' of its pydantic case model (None: not built yet).
+    solve_point : str or None
+        'module:function' solving one validated case point -> PointResult.
+    plot : str or None
+        'module:function' drawing a finished run folder.
+    ignored_sections : tuple of str
+        Case sections of other commands that this one drops without error.
+    issue : int or None
+        The issue that builds it, for commands not built yet.
+    """
+
+    name: str
+    summary: str
+    case_model: str | None = None
+    solve_point: str | None = None
+    plot: str | None = None
+    ignored_sections: tuple[str, ...] = ()
+    issue: int | None = None
+
+    @property
+    def built(self) -> bool:
+        return self.solve_point is not None
+
+    def load(self, attribute: str):
+        """Import and return the object named by one of the 'module:name' attributes."""
+        module_name, _, name = getattr(self, attribute).partition(":")
+        return getattr(importlib.import_module(module_name), name)
+
+
+SOLVERS: dict[str, SolverEntry] = {
+    entry.name: entry
+    for entry in (
+        SolverEntry("head", "Head heave and pitch amplitudes from the acoustic drive (Sec 3.2, Eq 3.1-3.3).",
+                    case_model="afms_cli.cases.models:HeadCase", solve_point="afms_cli.solvers.head:solve_point",
+                    plot="afms_cli.plots.head:plot_run",
+                    ignored_sections=("flagellum", "material", "drag", "numerics", "outputs", "groups")),
+        SolverEntry("beam1d", "1D beam swimmer: velocity, motility, resonances, profile (Chapter 3, App. A).",
+                    case_model="afms_cli.cases.models:Beam1DCase", solve_point="afms_cli.solvers.beam1d:solve_point",
+                    plot="afms_cli.plots.beam1d:plot_run"),
+        SolverEntry("sweep", "Parameter sweeps, maps and design optimisation over any solver (Chapter 3 maps).",
+                    issue=3),
+        SolverEntry("bar2d", "2D bar-joint swimmer with corrected RFT (Chapter 4.3-4.5).", issue=4),
+        SolverEntry("fitk", "Calibrate the CRFT factor K against FSI results (Chapter 4.6-4.7).", issue=5),
+        SolverEntry("steer", "Acoustic and magneto-acoustic steering, closed-loop navigation (Sec 4.8).", issue=6),
+        SolverEntry("compare-exp", "Materials (DMA/WLF) and experiments against the models (Chapter 5).", issue=7),
+    )
+}

@@ -1,0 +1,43 @@
+"""What every solver returns for one case point, and the validity warnings it raises."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass(frozen=True)
+class ValidityWarning:
+    """A case that runs outside a model's stated validity.
+
+    Attributes
+    ----------
+    bound : str
+        Short name of the bound, e.g. 'rft_slenderness'.
+    message : str
+        One sentence naming the quantity, its value and the bound.
+    """
+
+    bound: str
+    message: str
+
+    def as_dict(self) -> dict[str, str]:
+        return {"bound": self.bound, "message": self.message}
+
+
+@dataclass
+class PointResult:
+    """Result of one case point.
+
+    Attributes
+    ----------
+    summary : dict
+        Headline figures, JSON-serialisable (lists allowed, e.g. peaks).
+    tables : dict of str -> dict of str -> ndarray
+        Named tables, each a mapping of column name to a 1D array (equal lengths).
+    warnings : list of ValidityWarning
+    """
+
+    summary: dict[str, Any]
+    tables: dict[str, dict[str, Any]] = field(default_factory=dict)
+    warnings: list[ValidityWarning] = field(default_factory=list)
