@@ -28,6 +28,8 @@ class SolverEntry:
         'module:function' drawing a finished run folder.
     ignored_sections : tuple of str
         Case sections of other commands that this one drops without error.
+    best_point_tables : tuple of str
+        Detail tables kept only for the best point of a scan (all series keep theirs).
     issue : int or None
         The issue that builds it, for commands not built yet.
     """
@@ -38,6 +40,7 @@ class SolverEntry:
     solve_point: str | None = None
     plot: str | None = None
     ignored_sections: tuple[str, ...] = ()
+    best_point_tables: tuple[str, ...] = ()
     issue: int | None = None
 
     @property
@@ -59,7 +62,7 @@ SOLVERS: dict[str, SolverEntry] = {
                     ignored_sections=("flagellum", "material", "drag", "numerics", "outputs", "groups")),
         SolverEntry("beam1d", "1D beam swimmer: velocity, motility, resonances, profile (Chapter 3, App. A).",
                     case_model="afms_cli.cases.models:Beam1DCase", solve_point="afms_cli.solvers.beam1d:solve_point",
-                    plot="afms_cli.plots.beam1d:plot_run"),
+                    plot="afms_cli.plots.beam1d:plot_run", best_point_tables=("profile", "transient")),
         SolverEntry("sweep", "Parameter sweeps, maps and design optimisation over any solver (Chapter 3 maps).",
                     issue=3),
         SolverEntry("bar2d", "2D bar-joint swimmer with corrected RFT (Chapter 4.3-4.5).", issue=4),

@@ -110,7 +110,7 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
 
     loaded = load_case(case, entry.load("case_model"), entry.ignored_sections)
     normalised = loaded.normalised()
-    key = case_key(command, normalised)
+    key = case_key(command, loaded.identity())
     store = RunStore(runs_root)
     existing = store.find(command, key)
     if existing is not None and not force:
@@ -128,7 +128,8 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
             raise
         except Exception as error:  # numerical failure inside a solver: name the case
             raise SolverError(f"afms {command} failed for {label or 'the case'}: {type(error).__name__}: {error}") from error
-    tables = _assemble_tables(loaded, results)
+    result = _assemble_result(loaded, results)
+    tables = _assemble_tables(loaded, results, entry.best_point_tables, result.get("best_point"))
     summary = {
         "command": command,
         "case_hash": key,
@@ -139,7 +140,7 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         "source": None if isinstance(case, dict) else str(case),
         "warnings": _warnings(loaded, results),
         "tables": sorted(tables),
-        "result": _assemble_result(loaded, results),
+        "result": result,
     }
     _check_finite(summary["result"], command)
     metadata = run_metadata(command, key, normalised)
@@ -164,8 +165,11 @@ def _point_label(point, scan_parameter: str | None) -> str:
     return ", ".join(parts)
 
 
-def _assemble_tables(loaded, results) -> dict[str, dict[str, Any]]:
-    """Concatenate each named table over points, with series / scan_value columns when they vary."""
+def _assemble_tables(loaded, results, best_point_tables=(), best=None) -> dict[str, dict[str, Any]]:
+    """Concatenate each named table over points, with series / scan_value columns when they vary.
+
+    Tables named in `best_point_tables` are kept for one scan value per series: the best point's.
+    """
     has_series = any(point.series is not None for point in loaded.points)
     has_scan = loaded.scan_parameter is not None
     names = []
@@ -177,6 +181,8 @@ def _assemble_tables(loaded, results) -> dict[str, dict[str, Any]]:
         for point, result in zip(loaded.points, results):
             table = result.tables.get(name)
             if table is None:
+                continue
+            if best is not None and has_scan and name in best_point_tables and point.scan_value != best["scan_value"]:
                 continue
             length = len(next(iter(table.values())))
             if has_series:

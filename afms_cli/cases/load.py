@@ -102,6 +102,14 @@ class LoadedCase:
         out["points"] = [point.case.model_dump(mode="json", exclude_none=True) for point in self.points]
         return out
 
+    def identity(self) -> dict:
+        """What identifies the run: the normalised case without its titles (they change no result)."""
+        out = self.normalised()
+        out["case"].pop("title", None)
+        for point in out["points"]:
+            point.pop("title", None)
+        return out
+
 
 class _UniqueKeyLoader:
     """Builds a yaml SafeLoader subclass that refuses duplicate keys (PyYAML keeps the last silently)."""

@@ -19,18 +19,22 @@ With this form, integral Phi_n^2 dX = 1 holds with G_n = 1 (Eq 3.39).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.optimize import brentq
+from scipy.special import roots_legendre
 
 #: Tolerance of the root finder on r_n (absolute, dimensionless).
 ROOT_XTOL = 1e-14
 
 
+@functools.lru_cache(maxsize=64)
 def clamped_free_roots(n_modes: int) -> np.ndarray:
     """Roots r_n of cosh(r) cos(r) = -1 (Eq 3.38), n = 1 .. n_modes.
 
     Solved as cos(r) + 1 / cosh(r) = 0, which has exactly one root in each interval
-    ((n - 1) pi, n pi) and no overflow.
+    ((n - 1) pi, n pi) and no overflow. Memoised (a pure function of n_modes); the array is read-only.
 
     Parameters
     ----------
@@ -48,12 +52,14 @@ def clamped_free_roots(n_modes: int) -> np.ndarray:
     def characteristic(r: float) -> float:
         return np.cos(r) + 1.0 / np.cosh(r)
 
-    return np.array(
+    roots = np.array(
         [
             brentq(characteristic, (n - 1) * np.pi + 1e-12, n * np.pi, xtol=ROOT_XTOL, rtol=4 * np.finfo(float).eps)
             for n in range(1, n_modes + 1)
         ]
     )
+    roots.setflags(write=False)
+    return roots
 
 
 def _sigma_terms(r: np.ndarray, X: np.ndarray):
@@ -105,15 +111,19 @@ def mode_sigma(r: np.ndarray) -> np.ndarray:
     return sigma[:, 0]
 
 
+@functools.lru_cache(maxsize=64)
 def gauss_legendre_unit(n_points: int) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss-Legendre nodes and weights on [0, 1].
+    """Gauss-Legendre nodes and weights on [0, 1] (scipy.special.roots_legendre; memoised, read-only).
 
     Returns
     -------
     X, w : ndarray, shape (n_points,)
     """
-    nodes, weights = np.polynomial.legendre.leggauss(n_points)
-    return 0.5 * (nodes + 1.0), 0.5 * weights
+    nodes, weights = roots_legendre(n_points)
+    X, w = 0.5 * (nodes + 1.0), 0.5 * weights
+    X.setflags(write=False)
+    w.setflags(write=False)
+    return X, w
 
 
 def quadrature_points_for(n_modes: int) -> int:

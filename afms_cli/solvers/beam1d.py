@@ -402,7 +402,7 @@ def _validity(case: Beam1DCase, problem: BeamProblem, scalars: dict, frequency: 
         return warnings
     flag, fluid = case.flagellum, case.fluid
     slenderness = flag.root_diameter / flag.length
-    if slenderness > SLENDERNESS_BOUND:
+    if slenderness > SLENDERNESS_BOUND * (1 + 1e-9):
         warnings.append(ValidityWarning(
             "rft_slenderness", f"d_s/L = {slenderness:.3g} exceeds {SLENDERNESS_BOUND}: RFT drag (Eq 3.20-3.21) "
             "assumes a slender flagellum (Sec 3.4, 3.6)"))
@@ -431,10 +431,10 @@ def _validity(case: Beam1DCase, problem: BeamProblem, scalars: dict, frequency: 
     return warnings
 
 
-def _check_finite(values: dict, case_label: str) -> None:
+def _check_finite(values: dict) -> None:
     for key, array in values.items():
         if not np.all(np.isfinite(array)):
-            raise SolverError(f"beam1d produced non-finite '{key}' for {case_label}")
+            raise SolverError(f"beam1d produced non-finite '{key}'")
 
 
 def describe(case: Beam1DCase) -> str:
@@ -457,7 +457,21 @@ def solve_point(case: Beam1DCase, progress: Callable[[str], None] = lambda messa
     PointResult
         summary: headline figures (see the README, "afms beam1d"); tables: 'profile' and, for a band,
         'response', 'peaks', 'natural_frequencies'; for a transient, 'transient'.
+
+    Raises
+    ------
+    SolverError
+        Naming the case's parameters, if a solve fails or gives non-finite values.
     """
+    try:
+        return _solve_point(case, progress)
+    except SolverError as error:
+        raise SolverError(f"{error} [{describe(case)}]") from error
+    except (np.linalg.LinAlgError, FloatingPointError, ValueError, ZeroDivisionError) as error:
+        raise SolverError(f"beam1d failed ({type(error).__name__}: {error}) [{describe(case)}]") from error
+
+
+def _solve_point(case: Beam1DCase, progress: Callable[[str], None]) -> PointResult:
     band = None if case.groups is not None else case.actuation.band
     if band is not None:
         spacing = np.geomspace if band.spacing == "log" else np.linspace
@@ -467,7 +481,7 @@ def solve_point(case: Beam1DCase, progress: Callable[[str], None] = lambda messa
     method = case.numerics.method
     resolution, problem, basis = choose_resolution(case, frequencies, progress)
     values = response(problem, method, basis, frequencies)
-    _check_finite(values, describe(case))
+    _check_finite(values)
     quantity = headline(problem, values)
     i_best = int(np.argmax(quantity)) if band is not None else 0
     tables: dict = {}

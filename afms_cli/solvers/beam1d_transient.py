@@ -74,8 +74,10 @@ def integrate(problem, basis, settings: Transient, steady: dict, progress: Calla
     spp = settings.samples_per_period
     times = np.arange(settings.periods * spp + 1) / spp
     scale = max(abs(xi0a), abs(theta_hat), 1e-300)
+    # BDF and Radau take a constant Jacobian as an array (never re-evaluated); LSODA needs a callable.
+    jac = (lambda t, y: jacobian) if settings.method == "LSODA" else jacobian
     solution = solve_ivp(rhs, (0.0, float(settings.periods)), y0, method=settings.method, t_eval=times,
-                         jac=jacobian, rtol=settings.rtol, atol=settings.rtol * scale * 1e-3)
+                         jac=jac, rtol=settings.rtol, atol=settings.rtol * scale * 1e-3)
     if not solution.success or not np.all(np.isfinite(solution.y)):
         raise SolverError(f"transient integration failed at t~ = {solution.t[-1] if solution.t.size else 0:.4g} "
                           f"periods: {solution.message}")

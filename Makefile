@@ -1,0 +1,50 @@
+# afms make targets. `make chapter3` reruns every Chapter 3 case file (answered from runs/ when done).
+PYTHON ?= python3
+AFMS ?= afms
+
+.PHONY: install test test-slow chapter3 reproduce3 bench clean-runs
+
+install:
+	$(PYTHON) -m pip install -e '.[test]'
+
+test:
+	$(PYTHON) -m pytest
+
+test-slow:
+	$(PYTHON) -m pytest -m slow
+
+chapter3:
+	$(AFMS) head configs/table3-1.yaml
+	$(AFMS) head configs/fig3-7.yaml
+	$(AFMS) head configs/fig3-8.yaml
+	$(AFMS) beam1d configs/quickstart.yaml
+	$(AFMS) beam1d configs/table3-3-initial.yaml
+	$(AFMS) beam1d configs/fig3-11.yaml
+	$(AFMS) beam1d configs/fig3-12.yaml
+	$(AFMS) beam1d configs/fig3-13.yaml
+	$(AFMS) beam1d configs/fig3-14.yaml
+	$(AFMS) beam1d configs/table3-3-optimized.yaml
+	$(AFMS) beam1d configs/fig3-15.yaml
+	$(AFMS) beam1d configs/fig3-16.yaml
+	$(AFMS) beam1d configs/fig3-17.yaml
+	$(AFMS) beam1d configs/sec3-5-transient.yaml
+	$(AFMS) beam1d configs/sec3-7-example.yaml
+	$(AFMS) beam1d configs/sec3-7-sfb.yaml
+	$(AFMS) beam1d configs/sec3-7-massless.yaml
+	$(AFMS) beam1d configs/fig3-28.yaml
+	$(AFMS) beam1d configs/fig3-29.yaml
+	$(AFMS) beam1d configs/fig3-30.yaml
+	$(AFMS) beam1d configs/fig3-31.yaml
+	$(AFMS) beam1d configs/fig3-32.yaml
+	$(AFMS) beam1d configs/fig3-33.yaml
+
+# Prints each Chapter 3 number of the thesis beside ours (the table kept in REPRODUCTION.md).
+reproduce3: chapter3
+	$(PYTHON) reproduction/chapter3.py
+
+bench:
+	$(PYTHON) benchmarks/bench_beam1d_band.py
+	$(PYTHON) benchmarks/bench_cli.py
+
+clean-runs:
+	rm -rf runs

@@ -1,0 +1,57 @@
+"""Shared fixtures, seeds and tolerances of the test suite."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+#: Seed of every random test.
+SEED = 20261214
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIGS = REPO / "configs"
+
+#: A small, fast dimensional case (the Table 3-3 initial swimmer at one frequency).
+INITIAL_SWIMMER = {
+    "fluid": {"viscosity": "0.02 Pa*s"},
+    "head": {"radius": "25 um"},
+    "flagellum": {"length": "250 um", "diameter_ratio": 0.1},
+    "material": {"youngs_modulus": "200 MPa", "density": "1200 kg/m^3", "loss_factor": 0},
+    "actuation": {"frequency": "1.94 MHz", "pressure": "60 kPa", "head_motion": "droplet-phi90"},
+    "numerics": {"modes": 16},
+}
+
+#: The Sec 3.9 swimmer (tapered, non-resonant).
+SEC39_SWIMMER = {
+    "fluid": {"viscosity": "1 Pa*s"},
+    "head": {"radius": "25 um"},
+    "flagellum": {"length": "180 um", "diameter": "25 um", "taper": 0.9, "taper_power": 1},
+    "material": {"youngs_modulus": "10 MPa", "density": "1200 kg/m^3", "loss_factor": 5},
+    "actuation": {"frequency": "4600 Hz", "head_motion": {"y0a": "12 um", "theta0a": "0 rad", "phi_h": "180 deg"}},
+}
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(SEED)
+
+
+@pytest.fixture
+def initial_case():
+    return copy.deepcopy(INITIAL_SWIMMER)
+
+
+@pytest.fixture
+def sec39_case():
+    return copy.deepcopy(SEC39_SWIMMER)
+
+
+def validated(raw: dict):
+    """The single validated Beam1DCase of a raw mapping."""
+    from afms_cli.cases.load import load_case
+    from afms_cli.cases.models import Beam1DCase
+
+    return load_case(raw, Beam1DCase).points[0].case

@@ -1,0 +1,147 @@
+"""The command line end to end through typer's CliRunner: runs, the run store, JSON, exit codes."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pyarrow.parquet as pq
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from afms_cli.cli import build_app
+from afms_cli.registry import SOLVERS
+from tests.conftest import CONFIGS
+
+DESIGN_CARD_COMMANDS = ["head", "beam1d", "sweep", "fitk", "bar2d", "steer", "compare-exp"]
+
+
+@pytest.fixture
+def runner():
+    return CliRunner()
+
+
+@pytest.fixture
+def app():
+    return build_app()
+
+
+def invoke(runner, app, *args):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+def write_case(tmp_path, raw, name="case.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(raw))
+    return path
+
+
+def test_help_lists_the_seven_commands(runner, app):
+    result = invoke(runner, app, "--help")
+    assert result.exit_code == 0
+    for name in DESIGN_CARD_COMMANDS:
+        assert name in result.output
+    assert set(SOLVERS) == set(DESIGN_CARD_COMMANDS)
+
+
+@pytest.mark.parametrize("name", [n for n in DESIGN_CARD_COMMANDS if not SOLVERS[n].built])
+def test_commands_not_built_say_so_and_exit_2(runner, app, name):
+    result = invoke(runner, app, name, "anything.yaml")
+    assert result.exit_code == 2
+    assert "not built yet" in result.output
+
+
+def test_beam1d_runs_then_answers_from_the_store(runner, app, tmp_path, initial_case):
+    case = write_case(tmp_path, initial_case)
+    runs = tmp_path / "runs"
+    first = invoke(runner, app, "beam1d", case, "--json", "--runs", runs)
+    assert first.exit_code == 0, first.output
+    payload = json.loads(first.stdout)
+    for key in ("run_dir", "cached", "case_hash", "v_um_s", "V_cs", "c_bar", "efficiency", "Sp", "omega_ns"):
+        assert key in payload
+    assert payload["cached"] is False
+    run_dir = tmp_path / payload["run_dir"] if not os.path.isabs(payload["run_dir"]) else payload["run_dir"]
+    files = set(os.listdir(run_dir))
+    assert {"case.yaml", "summary.json", "profile.parquet", "profile.png"} <= files
+    metadata = pq.read_schema(os.path.join(run_dir, "profile.parquet")).metadata
+    assert json.loads(metadata[b"afms.case"])["points"][0]["flagellum"]["length"] == "0.00025 m"
+    second = invoke(runner, app, "beam1d", case, "--json", "--runs", runs)
+    again = json.loads(second.stdout)
+    assert again["cached"] is True and again["case_hash"] == payload["case_hash"]
+    assert again["v_um_s"] == payload["v_um_s"]
+    forced = json.loads(invoke(runner, app, "beam1d", case, "--json", "--force", "--runs", runs).stdout)
+    assert forced["cached"] is False and forced["v_um_s"] == payload["v_um_s"]
+
+
+def test_json_mode_prints_only_json_on_stdout(runner, app, tmp_path, sec39_case):
+    case = write_case(tmp_path, sec39_case)
+    result = invoke(runner, app, "beam1d", case, "--json", "--runs", tmp_path / "runs")
+    assert result.exit_code == 0
+    json.loads(result.stdout)  # one object, nothing else
+    assert "warning: [rft_slenderness]" in result.stderr  # d/L = 0.139 > 0.1: runs, with a warning
+
+
+def test_warning_is_recorded_in_summary(runner, app, tmp_path, sec39_case):
+    case = write_case(tmp_path, sec39_case)
+    payload = json.loads(invoke(runner, app, "beam1d", case, "--json", "--runs", tmp_path / "runs").stdout)
+    summary = json.loads(open(os.path.join(payload["run_dir"], "summary.json")).read())
+    assert [w["bound"] for w in summary["warnings"]] == ["rft_slenderness"]
+
+
+@pytest.mark.parametrize("mutate, fragment", [
+    (lambda raw: raw["flagellum"].update(length="-250 um"), "flagellum.length: must be > 0"),
+    (lambda raw: raw["flagellum"].update(taper=1), "flagellum.taper: must be < 1"),
+    (lambda raw: raw["fluid"].update(viscosity="2 MHz"), "fluid.viscosity: expected a viscosity"),
+    (lambda raw: raw.update(extra={}), "extra: unknown key"),
+])
+def test_bad_input_exits_2_with_one_line_and_writes_nothing(runner, app, tmp_path, initial_case, mutate, fragment):
+    mutate(initial_case)
+    case = write_case(tmp_path, initial_case)
+    runs = tmp_path / "runs"
+    result = invoke(runner, app, "beam1d", case, "--json", "--runs", runs)
+    assert result.exit_code == 2
+    assert result.stdout == ""
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and fragment in lines[0] and "Traceback" not in result.stderr
+    assert not runs.exists()
+
+
+def test_missing_file_exits_2(runner, app, tmp_path):
+    result = invoke(runner, app, "beam1d", tmp_path / "nope.yaml", "--runs", tmp_path / "runs")
+    assert result.exit_code == 2
+    assert "cannot read the case file" in result.stderr
+
+
+def test_head_json_keys(runner, app, tmp_path):
+    result = invoke(runner, app, "head", CONFIGS / "table3-1.yaml", "--json", "--runs", tmp_path / "runs")
+    assert result.exit_code == 0, result.output
+    payload = json.loads(result.stdout)
+    for key in ("p_Pa", "y0a_m", "theta0a_rad", "A_acou_m", "y0a_over_A_acou", "points"):
+        assert key in payload
+    assert payload["p_Pa"] == 60000.0
+    assert payload["y0a_m"] == pytest.approx(0.419e-6 * 60e3 / 1.94e6)
+
+
+def test_band_json_keys_and_tables(runner, app, tmp_path, initial_case):
+    initial_case["actuation"] = {"band": {"start": "1.8 MHz", "stop": "2.1 MHz", "points": 301},
+                                 "pressure": "60 kPa", "head_motion": "droplet-phi90"}
+    case = write_case(tmp_path, initial_case)
+    payload = json.loads(invoke(runner, app, "beam1d", case, "--json", "--runs", tmp_path / "runs").stdout)
+    assert {"peaks", "v_max_um_s", "f_at_max_Hz"} <= set(payload)
+    assert set(payload["peaks"][0]) == {"f_Hz", "v_um_s", "fwhm_Hz", "mode"}
+    files = set(os.listdir(payload["run_dir"]))
+    assert {"response.parquet", "peaks.parquet", "natural_frequencies.parquet", "response.png",
+            "efficiency.png"} <= files
+
+
+def test_module_entry_point_and_help_as_a_process(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "afms_cli", "--help"], capture_output=True, text=True, check=False)
+    assert result.returncode == 0 and "beam1d" in result.stdout
+
+
+def test_help_does_not_import_the_numerical_stack():
+    code = ("import sys; from afms_cli.cli import build_app; build_app(); "
+            "print(any(m in sys.modules for m in ('numpy', 'scipy', 'pandas', 'matplotlib', 'pint')))")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert result.stdout.strip() == "False"

@@ -1,0 +1,61 @@
+"""The repository's own consistency: every case file runs under a make target and validates;
+imports point downward (physics never reaches up to the store, pandas or matplotlib)."""
+
+import ast
+import re
+from pathlib import Path
+
+import pytest
+
+from afms_cli.cases.load import load_case
+from afms_cli.registry import SOLVERS
+from tests.conftest import CONFIGS, REPO
+
+MAKE_LINE = re.compile(r"^\t\$\(AFMS\) (\S+) (configs/\S+\.yaml)$", re.MULTILINE)
+
+
+def make_targets():
+    return MAKE_LINE.findall((REPO / "Makefile").read_text())
+
+
+def test_every_case_file_is_run_by_a_make_target():
+    listed = {Path(path).name for _, path in make_targets()}
+    shipped = {path.name for path in CONFIGS.glob("*.yaml")}
+    assert shipped == listed
+
+
+@pytest.mark.parametrize("command, path", make_targets())
+def test_every_case_file_validates(command, path):
+    entry = SOLVERS[command]
+    loaded = load_case(REPO / path, entry.load("case_model"), entry.ignored_sections)
+    assert loaded.points
+
+
+#: What each layer may import from afms_cli (prefixes) and which third-party packages it must not.
+LAYERS = {
+    "afms_cli/physics": ({"afms_cli.physics"}, {"pandas", "matplotlib", "pyarrow", "yaml", "typer", "pydantic"}),
+    "afms_cli/solvers": ({"afms_cli.physics", "afms_cli.solvers", "afms_cli.cases", "afms_cli.errors"},
+                         {"pandas", "matplotlib", "pyarrow", "typer"}),
+    "afms_cli/plots": ({"afms_cli.plots", "afms_cli.store"}, {"scipy", "typer"}),
+    "afms_cli/cases": ({"afms_cli.cases", "afms_cli.units", "afms_cli.errors"}, {"pandas", "matplotlib", "scipy"}),
+}
+
+
+def imports_of(path):
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            yield from (alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            yield node.module
+
+
+@pytest.mark.parametrize("layer", sorted(LAYERS))
+def test_imports_point_downward(layer):
+    allowed_internal, forbidden = LAYERS[layer]
+    for path in (REPO / layer).glob("*.py"):
+        for name in imports_of(path):
+            top = name.split(".")[0]
+            if top == "afms_cli" and name != "afms_cli":
+                assert any(name.startswith(prefix) for prefix in allowed_internal), f"{path.name} imports {name}"
+            assert top not in forbidden, f"{path.name} imports {name}"

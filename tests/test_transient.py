@@ -1,0 +1,54 @@
+"""Transient solution of Eq 3.40 (solve_ivp) settling onto the steady state; a cost guard on the stiff solve."""
+
+import copy
+
+import pytest
+
+from afms_cli.solvers import beam1d
+from tests.conftest import validated
+
+#: Cost allowed for 20 periods of the damped Sec 3.9 swimmer with 16 modes (BDF, rtol 1e-8, constant
+#: analytic Jacobian): measured 6563 evaluations and 562 LU factorisations on 2026-12-14.
+NFEV_BOUND_DAMPED = 8000
+NLU_BOUND_DAMPED = 700
+
+
+def test_transient_of_damped_swimmer_settles_on_steady_state(sec39_case):
+    raw = copy.deepcopy(sec39_case)
+    raw["numerics"] = {"modes": 16, "transient": {"periods": 20}}
+    result = beam1d.solve_point(validated(raw))
+    transient = result.summary["transient"]
+    assert transient["rel_diff_to_steady"] < 1e-4
+    assert transient["settled"]
+    assert transient["njev"] == 0  # the constant analytic Jacobian is used, never a finite-difference one
+    assert transient["nfev"] < NFEV_BOUND_DAMPED
+    assert transient["nlu"] < NLU_BOUND_DAMPED
+    periods = result.tables["transient"]["v_um_s"]
+    assert abs(periods[-1] - result.summary["v_um_s"]) < abs(periods[0] - result.summary["v_um_s"])
+
+
+def test_transient_of_massless_flagellum_settles(initial_case):
+    raw = copy.deepcopy(initial_case)
+    raw["material"]["density"] = "0 kg/m^3"
+    raw["numerics"] = {"modes": 10, "transient": {"periods": 4}}
+    transient = beam1d.solve_point(validated(raw)).summary["transient"]
+    assert transient["rel_diff_to_steady"] < 1e-4
+
+
+@pytest.mark.parametrize("method", ["BDF", "Radau", "LSODA"])
+def test_transient_integrators_agree(sec39_case, method):
+    raw = copy.deepcopy(sec39_case)
+    raw["numerics"] = {"modes": 12, "transient": {"periods": 20, "rtol": 1e-7, "method": method}}
+    transient = beam1d.solve_point(validated(raw)).summary["transient"]
+    assert transient["rel_diff_to_steady"] < 1e-4
+
+
+def test_transient_converges_with_tolerance(sec39_case):
+    raw = copy.deepcopy(sec39_case)
+    last = []
+    for rtol in (1e-6, 1e-8, 1e-10):
+        raw["numerics"] = {"modes": 12, "transient": {"periods": 10, "rtol": rtol}}
+        last.append(beam1d.solve_point(validated(raw)).summary["transient"]["last_period_v_um_s"])
+    reference = last[2]
+    assert abs(last[1] - reference) < abs(last[0] - reference)
+    assert abs(last[1] - reference) / abs(reference) < 1e-6

@@ -1,0 +1,106 @@
+"""Uniform flagellum: the modal closed form (Eq 3.43-3.46) against Eq 3.44-3.46 as printed and the exact route."""
+
+import numpy as np
+import pytest
+
+from afms_cli.physics import cantilever, propulsion, uniform
+
+#: (S_p, omega_ns, gamma) covering massless, resonant, damped and stiff cases.
+CASES = [(0.5, 0.0, 0.0), (2.0, 0.0, 0.0), (5.0, 298.0, 0.0), (5.62, 298.5, 0.0), (9.0, 1798.0, 0.01),
+         (20.0, 0.0, 0.0), (2.0, 120.9, 0.001), (12.0, 801.9, 0.1)]
+
+
+def _basis(n_modes):
+    r = cantilever.clamped_free_roots(n_modes)
+    X, w = cantilever.gauss_legendre_unit(cantilever.quadrature_points_for(n_modes))
+    Phi, dPhi = cantilever.mode_shapes(r, X, max_derivative=1)
+    return r, X, w, Phi, dPhi
+
+
+def _motility(xi_hat, dxi_hat, w):
+    return float(propulsion.motility(propulsion.mean_thrust_kernel(2j * np.pi * xi_hat, dxi_hat), w)[0])
+
+
+def test_complex_form_equals_eq_3_44_to_3_46_as_printed():
+    """q_n = Q1 sin(2 pi t - psi) - Q2 cos(2 pi t - psi) with psi the four-quadrant angle (NOTES.md)."""
+    r, X, w, Phi, dPhi = _basis(20)
+    S1, S2 = Phi @ w, Phi @ (w * X)
+    xi0a, theta0a, phi = 1e-4, 2e-4, np.deg2rad(170.0)
+    for Sp, wns, gamma in CASES:
+        Sp4, w2 = Sp**4, wns**2
+        a = uniform.modal_coefficients(Sp4, w2, gamma, xi0a, theta0a * np.exp(1j * phi), r, S1, S2)
+        D = np.sqrt((r**4 - w2) ** 2 + (Sp4 + gamma * r**4) ** 2)
+        Q1 = (w2 * xi0a * S1 + w2 * theta0a * S2 * np.cos(phi) + Sp4 * theta0a * S2 * np.sin(phi)) / D  # Eq 3.44
+        Q2 = (Sp4 * xi0a * S1 - w2 * theta0a * S2 * np.sin(phi) + Sp4 * theta0a * S2 * np.cos(phi)) / D  # Eq 3.45
+        psi = np.arctan2(Sp4 + gamma * r**4, r**4 - w2)  # Eq 3.46, four-quadrant
+        t = np.linspace(0, 1, 7)[:, None]
+        printed = Q1 * np.sin(2 * np.pi * t - psi) - Q2 * np.cos(2 * np.pi * t - psi)
+        ours = np.imag(a * np.exp(2j * np.pi * t))
+        np.testing.assert_allclose(ours, printed, atol=1e-12 * np.abs(printed).max())
+
+
+@pytest.mark.parametrize("Sp, wns, gamma", CASES)
+def test_modal_converges_to_exact_solution(Sp, wns, gamma):
+    xi0a, theta_hat = 1e-4, 1e-4 * np.exp(1j * np.pi)
+    errors = []
+    for n in (10, 20, 40, 60):
+        r, X, w, Phi, dPhi = _basis(n)
+        a = uniform.modal_coefficients(Sp**4, wns**2, gamma, xi0a, theta_hat, r, Phi @ w, Phi @ (w * X))
+        modal = _motility(*uniform.modal_profile(a[None], np.array([xi0a]), np.array([theta_hat]), X, Phi, dPhi), w)
+        exact = _motility(*uniform.exact_profile(np.array([Sp**4]), wns**2, gamma, xi0a, theta_hat, X), w)
+        errors.append(abs(modal - exact) / abs(exact))
+    assert errors[-1] < 1e-5
+    assert errors[-1] <= errors[0]
+
+
+def test_exact_series_and_exponential_forms_agree_at_their_boundary():
+    """The two closed forms of the exact route (|k| <= 2 and > 2) are the same function."""
+    from afms_cli.physics.uniform import _exact_exponential, _exact_series
+
+    X = np.linspace(0, 1, 51)
+    for k in (0.5, 1.5, 2.0, 2.5):
+        k4 = np.array([k**4 * np.exp(-0.3j)])
+        a = _exact_series(k4, np.array([1e-4 + 0j]), np.array([-1e-4 + 0j]), X)
+        b = _exact_exponential(k4, np.array([1e-4 + 0j]), np.array([-1e-4 + 0j]), X)
+        np.testing.assert_allclose(a[0], b[0], rtol=1e-9, atol=1e-16)
+        np.testing.assert_allclose(a[1], b[1], rtol=1e-9, atol=1e-16)
+
+
+def test_exact_profile_satisfies_boundary_conditions_and_equation():
+    """xi(0) = xi0a, xi'(0) = theta_hat; the ODE residual by 4th differences is small."""
+    X = np.linspace(0, 1, 2001)
+    Sp, wns, gamma = 4.0, 50.0, 0.01
+    xi, dxi = uniform.exact_profile(np.array([Sp**4]), wns**2, gamma, 1e-4, 2e-4j, X)
+    assert xi[0, 0] == pytest.approx(1e-4, rel=1e-10)
+    assert dxi[0, 0] == pytest.approx(2e-4j, rel=1e-10)
+    h = X[1] - X[0]
+    d4 = (xi[0, 4:] - 4 * xi[0, 3:-1] + 6 * xi[0, 2:-2] - 4 * xi[0, 1:-3] + xi[0, :-4]) / h**4
+    k4 = (wns**2 - 1j * Sp**4) / (1 + 1j * gamma)
+    residual = np.abs(d4 - k4 * xi[0, 2:-2]).max() / np.abs(k4 * xi[0]).max()
+    assert residual < 1e-4
+    # free end: zero moment and shear, checked by one-sided differences of the slope
+    d2_end = (dxi[0, -1] - dxi[0, -2]) / h
+    assert abs(d2_end) < 1e-2 * np.abs(k4) ** 0.5 * np.abs(xi[0]).max()
+
+
+def test_small_mass_tends_to_massless_hyperdiffusion():
+    """omega_ns -> 0: V_cs converges to the massless solution as omega_ns^2 (Sec 3.7, Fig 3-21)."""
+    X, w = cantilever.gauss_legendre_unit(400)
+    values = {}
+    for wns in (0.0, 0.5, 1.0, 2.0):
+        values[wns] = _motility(*uniform.exact_profile(np.array([5.0**4]), wns**2, 0.0, 1e-4, -1e-4, X), w)
+    d_half = abs(values[0.5] - values[0.0])
+    d1 = abs(values[1.0] - values[0.0])
+    d2 = abs(values[2.0] - values[0.0])
+    # second-order convergence in omega_ns (the mass enters as omega_ns^2)
+    assert d2 / d1 == pytest.approx(4.0, rel=0.05)
+    assert d1 / d_half == pytest.approx(4.0, rel=0.05)
+
+
+def test_massless_motility_saturates_near_thesis_value():
+    """Fig 3-21: the massless V_cs (units of 1e-6) rises with S_p to about 0.014 (xi0a = theta0a = 1e-4)."""
+    X, w = cantilever.gauss_legendre_unit(400)
+    v = [_motility(*uniform.exact_profile(np.array([Sp**4]), 0.0, 0.0, 1e-4, -1e-4, X), w) * 1e6
+         for Sp in (2.0, 5.0, 10.0, 20.0)]
+    assert np.all(np.diff(v) > 0)
+    assert v[-1] == pytest.approx(0.0145, abs=0.001)
