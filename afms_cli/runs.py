@@ -11,6 +11,7 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -118,12 +119,14 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
 
     solve_point = entry.load("solve_point")
     results = []
-    for index, point in enumerate(loaded.points):
+    many = len(loaded.points) > 1
+    point_progress = _quiet if many else progress  # one bar for many points, not a line per point
+    for point in _progress_bar(loaded.points, command, enabled=many and progress is not _quiet):
         label = _point_label(point, loaded.scan_parameter)
-        if len(loaded.points) > 1:
-            progress(f"point {index + 1}/{len(loaded.points)} {label}")
         try:
-            results.append(solve_point(point.case, progress))
+            results.append(solve_point(point.case, point_progress))
+        except SolverError as error:
+            raise SolverError(f"{error} at {label}" if label else str(error)) from error
         except AfmsError:
             raise
         except Exception as error:  # numerical failure inside a solver: name the case
@@ -154,6 +157,15 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
         final = store.commit(staged, command, key, replace=force)
     return RunResult(command, final, False, key, store.read_summary(final))
+
+
+def _progress_bar(points, command: str, enabled: bool):
+    """The points, with a tqdm bar on stderr (points done, rate, time left) when stderr is a terminal."""
+    if not enabled:
+        return points
+    from tqdm import tqdm
+
+    return tqdm(points, desc=f"afms {command}", unit="point", file=sys.stderr, disable=None, leave=False)
 
 
 def _point_label(point, scan_parameter: str | None) -> str:

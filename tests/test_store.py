@@ -55,7 +55,8 @@ def test_solver_failure_writes_nothing_and_names_the_case(tmp_path, initial_case
     monkeypatch.setattr(beam1d, "response", broken)
     with pytest.raises(SolverError) as caught:
         runs_module.run("beam1d", initial_case, runs_root=tmp_path)
-    assert "overflow" in str(caught.value)
+    message = str(caught.value)
+    assert "overflow" in message and "L=0.00025 m" in message and "E=2e+08 Pa" in message  # the case is named
     assert not any(p.name.startswith("beam1d") and any(p.iterdir()) for p in tmp_path.iterdir())
 
 

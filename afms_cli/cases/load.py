@@ -111,27 +111,24 @@ class LoadedCase:
         return out
 
 
-class _UniqueKeyLoader:
-    """Builds a yaml SafeLoader subclass that refuses duplicate keys (PyYAML keeps the last silently)."""
+def _unique_key_loader():
+    """A yaml SafeLoader subclass that refuses duplicate keys (PyYAML keeps the last one silently)."""
+    import yaml
 
-    @staticmethod
-    def make():
-        import yaml
+    class Loader(yaml.SafeLoader):
+        pass
 
-        class Loader(yaml.SafeLoader):
-            pass
+    def construct_mapping(loader, node, deep=False):
+        mapping = {}
+        for key_node, value_node in node.value:
+            key = loader.construct_object(key_node, deep=deep)
+            if key in mapping:
+                raise CaseError(f"line {key_node.start_mark.line + 1}: key {key!r} appears twice")
+            mapping[key] = loader.construct_object(value_node, deep=deep)
+        return mapping
 
-        def construct_mapping(loader, node, deep=False):
-            mapping = {}
-            for key_node, value_node in node.value:
-                key = loader.construct_object(key_node, deep=deep)
-                if key in mapping:
-                    raise CaseError(f"line {key_node.start_mark.line + 1}: key {key!r} appears twice")
-                mapping[key] = loader.construct_object(value_node, deep=deep)
-            return mapping
-
-        Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, construct_mapping)
-        return Loader
+    Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, construct_mapping)
+    return Loader
 
 
 def read_yaml(path: str | Path) -> dict:
@@ -144,7 +141,7 @@ def read_yaml(path: str | Path) -> dict:
     except OSError as error:
         raise CaseError(f"cannot read the case file ({error.strerror})", source=str(path)) from None
     try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader.make())  # noqa: S506 - SafeLoader subclass
+        data = yaml.load(text, Loader=_unique_key_loader())  # noqa: S506 - a SafeLoader subclass
     except CaseError as error:
         raise CaseError(error.problems, source=str(path)) from None
     except yaml.YAMLError as error:
@@ -164,7 +161,7 @@ def _type_tags() -> set[str]:
         cls = stack.pop()
         names.add(cls.__name__)
         stack.extend(cls.__subclasses__())
-    return names | {"coefficients", "prescribed", "preset"}
+    return names | {"coefficients", "prescribed"}
 
 
 _TYPE_TOKEN = re.compile(r"^(int|float|str|bool|none|literal\[.*\]|function-.*|list\[.*\]|dict\[.*\]|union\[.*\])$")

@@ -128,8 +128,7 @@ class PrescribedHeadMotion(Section):
 
 
 def _head_motion_kind(value: Any) -> str:
-    if isinstance(value, str):
-        return "preset"
+    """Which form a head_motion is in (a preset name has already been expanded to coefficients)."""
     if isinstance(value, dict):
         return "prescribed" if ("y0a" in value or "theta0a" in value) else "coefficients"
     if isinstance(value, PrescribedHeadMotion):
@@ -151,7 +150,6 @@ HeadMotion = Annotated[
     Union[
         Annotated[HeadCoefficients, Tag("coefficients")],
         Annotated[PrescribedHeadMotion, Tag("prescribed")],
-        Annotated[HeadCoefficients, Tag("preset")],
     ],
     Discriminator(_head_motion_kind),
 ]

@@ -23,6 +23,7 @@ from typing import Callable
 import numpy as np
 
 from afms_cli.cases.models import Beam1DCase, HeadCoefficients
+from afms_cli.cases.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
 from afms_cli.errors import SolverError
 from afms_cli.physics import cantilever, cauchy_euler, galerkin, propulsion, taper, uniform
 from afms_cli.physics.acoustics import pressure_from_intensity
@@ -282,16 +283,15 @@ def _relative_change(new: np.ndarray, old: np.ndarray) -> float:
 
 @dataclass(frozen=True)
 class Resolution:
-    """Modes and quadrature used, and how converged the headline quantity is in each."""
+    """Modes and quadrature used, and how converged the headline quantity is in modes."""
 
     modes: int | None
     quadrature: int
     modal_change: float | None
-    quadrature_change: float | None
     converged: bool
 
 
-def _resonances_below(case: Beam1DCase, problem: BeamProblem, frequencies: np.ndarray) -> int:
+def _resonances_below(problem: BeamProblem, frequencies: np.ndarray) -> int:
     """Uniform-beam estimate of how many natural frequencies lie below the highest frequency (Eq 3.49)."""
     ratio = float(np.max(frequencies)) / problem.f_ref
     omega_ns = 2 * np.pi * np.sqrt(problem.H_root * ratio**2 / problem.J_root)
@@ -304,7 +304,7 @@ def choose_resolution(case: Beam1DCase, frequencies: np.ndarray, progress: Calla
     method = numerics.method
     if method != "modal":
         n_quad = CLOSED_FORM_QUADRATURE if numerics.quadrature == "auto" else numerics.quadrature
-        return Resolution(None, n_quad, None, None, True), build_problem(case, n_quad), None
+        return Resolution(None, n_quad, None, True), build_problem(case, n_quad), None
 
     def setup(n_modes: int):
         n_quad = cantilever.quadrature_points_for(n_modes) if numerics.quadrature == "auto" else numerics.quadrature
@@ -313,10 +313,10 @@ def choose_resolution(case: Beam1DCase, frequencies: np.ndarray, progress: Calla
 
     if numerics.modes != "auto":
         problem, basis = setup(numerics.modes)
-        return Resolution(numerics.modes, problem.X.size, None, None, True), problem, basis
+        return Resolution(numerics.modes, problem.X.size, None, True), problem, basis
 
     probe = build_problem(case, 64)
-    n_modes = min(MAX_AUTO_MODES, max(AUTO_MODES_START, _resonances_below(case, probe, frequencies) + 4))
+    n_modes = min(MAX_AUTO_MODES, max(AUTO_MODES_START, _resonances_below(probe, frequencies) + 4))
     problem, basis = setup(n_modes)
     current = headline(problem, response(problem, method, basis, frequencies))
     while True:
@@ -327,7 +327,7 @@ def choose_resolution(case: Beam1DCase, frequencies: np.ndarray, progress: Calla
         progress(f"modes {n_modes} -> {n_next}: relative change {change:.2e}")
         n_modes, problem, basis, current = n_next, problem_next, basis_next, following
         if change <= numerics.rtol or n_modes >= MAX_AUTO_MODES:
-            return Resolution(n_modes, problem.X.size, change, None, change <= numerics.rtol), problem, basis
+            return Resolution(n_modes, problem.X.size, change, change <= numerics.rtol), problem, basis
 
 
 def natural_frequencies(problem: BeamProblem, basis: ModalBasis | None) -> np.ndarray:
@@ -420,8 +420,6 @@ def _validity(case: Beam1DCase, problem: BeamProblem, scalars: dict, frequency: 
             "flagellum radius, so RFT's quasi-steady drag is not exact at this frequency"))
     motion = case.actuation.head_motion
     if isinstance(motion, HeadCoefficients) and motion.preset is not None:
-        from afms_cli.cases.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
-
         p = problem.drive.heave / motion.K_u if motion.K_u else None
         f_low, f_high = PRESET_FREQUENCY_RANGE
         if not f_low <= frequency <= f_high or (p is not None and not PRESET_PRESSURE_RANGE[0] <= p <= PRESET_PRESSURE_RANGE[1]):

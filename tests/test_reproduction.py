@@ -1,0 +1,52 @@
+"""Long reproductions of Chapter 3 through the shipped case files (pytest -m slow, make test-slow).
+
+These pin afms's own values (REPRODUCTION.md), not the thesis's: where they differ, REPRODUCTION.md
+explains why, and a change here means the physics changed.
+"""
+
+import numpy as np
+import pytest
+
+from afms_cli import api
+from tests.conftest import CONFIGS
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def runs_root(tmp_path_factory):
+    return tmp_path_factory.mktemp("runs")
+
+
+def test_table_3_3_initial_three_resonances(runs_root):
+    result = api.beam1d(CONFIGS / "table3-3-initial.yaml", runs_root=runs_root).result
+    assert [p["mode"] for p in result["peaks"]] == [5, 6, 7]
+    assert [p["f_Hz"] for p in result["peaks"]] == pytest.approx([1.29852e6, 1.93981e6, 2.70936e6], rel=1e-5)
+    assert result["peaks"][1]["v_um_s"] == pytest.approx(63.52, abs=0.01)
+    assert result["convergence"]["exact_rel_diff"] < 1e-5
+
+
+def test_table_3_3_optimized_peak_is_the_14th_mode(runs_root):
+    result = api.beam1d(CONFIGS / "table3-3-optimized.yaml", runs_root=runs_root).result
+    top = max(result["peaks"], key=lambda p: p["v_um_s"])
+    assert top["mode"] == 14
+    assert top["f_Hz"] == pytest.approx(2.93925e6, rel=1e-5)
+    assert top["v_um_s"] == pytest.approx(181.26, abs=0.02)
+    assert top["fwhm_Hz"] == pytest.approx(6193, rel=1e-3)
+    assert result["convergence"]["exact_rel_diff"] < 1e-4
+
+
+def test_satisfactory_band_of_fig_3_19(runs_root):
+    result = api.beam1d(CONFIGS / "sec3-7-sfb.yaml", runs_root=runs_root).result
+    rows = [p for p in result["points"] if p["series"] == "S_p = 5"]
+    omega = np.array([p["scan_value"] for p in rows])
+    above = omega[np.array([p["V_cs_1e6"] for p in rows]) >= 2.0]
+    assert above.min() == pytest.approx(297.5, abs=0.05)
+    assert above.max() == pytest.approx(299.6, abs=0.05)
+
+
+def test_appendix_a_and_galerkin_agree_over_fig_3_28(runs_root):
+    result = api.beam1d(CONFIGS / "fig3-28.yaml", runs_root=runs_root).result
+    series = lambda label: [p["v_um_s"] for p in result["points"] if p["series"] == label]  # noqa: E731
+    averaged, closed = series("rho_s = 1 kg/m^3, averaged drag"), series("massless, Appendix A")
+    assert np.max(np.abs(np.array(averaged) / np.array(closed) - 1)) < 1e-4
