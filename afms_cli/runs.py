@@ -141,7 +141,7 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         "schema_version": SCHEMA_VERSION,
         "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "source": None if isinstance(case, dict) else str(case),
-        "warnings": _warnings(loaded, results),
+        "warnings": _warnings(results),
         "tables": sorted(tables),
         "result": result,
     }
@@ -257,10 +257,10 @@ def _assemble_result(loaded, results) -> dict:
     return best
 
 
-def _warnings(loaded, results) -> list[dict]:
+def _warnings(results) -> list[dict]:
     """Validity warnings, each once, with how many points raised it."""
     seen: dict[str, dict] = {}
-    for point, result in zip(loaded.points, results):
+    for result in results:
         for warning in result.warnings:
             item = seen.setdefault(warning.bound, {**warning.as_dict(), "points": 0})
             item["points"] += 1

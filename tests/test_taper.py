@@ -55,9 +55,7 @@ def test_galerkin_of_a_uniform_flagellum_is_the_diagonal_closed_form(initial_cas
     case = validated(initial_case)
     problem = beam1d.build_problem(case, 120)
     basis = beam1d.ModalBasis.build(problem, 16)
-    full = galerkin.galerkin_integrals(basis.Phi, cantilever.mode_shapes(basis.r, problem.X, 2)[2], problem.X,
-                                       problem.weights, problem.H_ref, problem.Z_ref, problem.J)
-    full_basis = beam1d.ModalBasis(basis.r, basis.Phi, basis.dPhi, basis.S1, basis.S2, full)
+    full_basis = beam1d.ModalBasis.build(problem, 16, full_system=True)
     tapered_view = beam1d.BeamProblem(**{**problem.__dict__, "uniform": False})
     f = np.array([1.0e6, 1.94e6, 2.5e6])
     diagonal = beam1d.response(problem, "modal", basis, f)["velocity"]
@@ -68,10 +66,8 @@ def test_galerkin_of_a_uniform_flagellum_is_the_diagonal_closed_form(initial_cas
 def test_tapered_natural_frequencies_reduce_to_eq_3_49(initial_case):
     case = validated(initial_case)
     problem = beam1d.build_problem(case, 200)
-    basis = beam1d.ModalBasis.build(problem, 30)
-    S = galerkin.galerkin_integrals(basis.Phi, cantilever.mode_shapes(basis.r, problem.X, 2)[2], problem.X,
-                                    problem.weights, problem.H_ref, problem.Z_ref, problem.J)
-    from_eigen = problem.f_ref * galerkin.natural_frequency_ratios(S)
+    basis = beam1d.ModalBasis.build(problem, 30, full_system=True)
+    from_eigen = problem.f_ref * galerkin.natural_frequency_ratios(basis.integrals)
     eq_3_49 = beam1d.natural_frequencies(problem, basis)
     np.testing.assert_allclose(from_eigen[:20], eq_3_49[:20], rtol=1e-10)
 

@@ -29,39 +29,44 @@ def _bounds_message(value: float, unit: str, gt, ge, lt, le) -> str | None:
     return None
 
 
-def quantity(kind: str, unit: str, *, gt=None, ge=None, lt=None, le=None, bare_allowed: bool = True):
-    """An Annotated float type for a physical quantity.
+def quantity(kind: str, unit: str | None, *, gt=None, ge=None, lt=None, le=None, bare_allowed: bool = True):
+    """An Annotated float type for a physical quantity (or, with unit None, a dimensionless number).
 
     Parameters
     ----------
     kind : str
         Name of the dimension for messages ('length').
-    unit : str
-        Canonical unit the value is stored in ('m').
+    unit : str or None
+        Canonical unit the value is stored in ('m'); None for a dimensionless number, which is
+        serialised as a plain number.
     gt, ge, lt, le : float, optional
         Bounds in the canonical unit.
     bare_allowed : bool
         Whether a bare number (read in `unit`) is accepted.
     """
+    shown_unit = unit or ""
 
     def parse(value: Any) -> float:
+        example = f"'1 {unit}'" if unit else "a number"
         if isinstance(value, bool):
-            raise ValueError(f"expected a {kind} such as '1 {unit}', got {value!r}")
+            raise ValueError(f"expected a {kind} such as {example}, got {value!r}")
         if isinstance(value, (int, float)):
             if not bare_allowed and value != 0:
                 raise ValueError(f"give the unit of this {kind}, e.g. '{value} deg' or '{value} rad'")
             magnitude = float(value)
         elif isinstance(value, str):
-            magnitude = to_unit(value, unit, kind)
+            magnitude = to_unit(value, unit or "dimensionless", kind)
         else:
-            raise ValueError(f"expected a {kind} such as '1 {unit}', got {value!r}")
+            raise ValueError(f"expected a {kind} such as {example}, got {value!r}")
         if magnitude != magnitude or magnitude in (float("inf"), float("-inf")):
             raise ValueError(f"must be a finite {kind}, got {value!r}")
-        message = _bounds_message(magnitude, unit, gt, ge, lt, le)
+        message = _bounds_message(magnitude, shown_unit, gt, ge, lt, le)
         if message:
             raise ValueError(message)
         return round_significant(magnitude)
 
+    if unit is None:
+        return Annotated[float, BeforeValidator(parse)]
     return Annotated[
         float,
         BeforeValidator(parse),
@@ -71,24 +76,7 @@ def quantity(kind: str, unit: str, *, gt=None, ge=None, lt=None, le=None, bare_a
 
 def number(*, gt=None, ge=None, lt=None, le=None):
     """An Annotated float type for a dimensionless number with bounds and clear messages."""
-
-    def parse(value: Any) -> float:
-        if isinstance(value, bool):
-            raise ValueError(f"expected a number, got {value!r}")
-        if isinstance(value, str):
-            magnitude = to_unit(value, "dimensionless", "dimensionless number")
-        elif isinstance(value, (int, float)):
-            magnitude = float(value)
-        else:
-            raise ValueError(f"expected a number, got {value!r}")
-        if magnitude != magnitude or magnitude in (float("inf"), float("-inf")):
-            raise ValueError(f"must be finite, got {value!r}")
-        message = _bounds_message(magnitude, "", gt, ge, lt, le)
-        if message:
-            raise ValueError(message)
-        return round_significant(magnitude)
-
-    return Annotated[float, BeforeValidator(parse)]
+    return quantity("number", None, gt=gt, ge=ge, lt=lt, le=le)
 
 
 Length = quantity("length", "m", gt=0.0)

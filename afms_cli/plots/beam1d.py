@@ -88,7 +88,7 @@ def _profile(folder, profile, result) -> str:
         profile = profile[profile["scan_value"] == best["scan_value"]]
     fig, ax = figure()
     x, y = ("x_um", "y_um") if "x_um" in profile.columns else ("X", "xi")
-    for instant, part in profile.groupby("instant"):
+    for _, part in profile.groupby("instant"):
         ax.plot(part[x], part[y], lw=1.0, label=f"t/T = {part['t_over_T'].iloc[0]:.2f}")
     ax.set_xlabel("x (um)" if x == "x_um" else "X = x / L")
     ax.set_ylabel("y_c (um)" if y == "y_um" else "xi_c = y_c / L")

@@ -194,12 +194,13 @@ class ModalBasis:
     integrals: galerkin.GalerkinIntegrals | None
 
     @staticmethod
-    def build(problem: BeamProblem, n_modes: int) -> "ModalBasis":
+    def build(problem: BeamProblem, n_modes: int, full_system: bool = False) -> "ModalBasis":
+        """Modes on the problem's grid; the Galerkin integrals if tapered, or if `full_system` is asked."""
         r = cantilever.clamped_free_roots(n_modes)
         Phi, dPhi, d2Phi = cantilever.mode_shapes(r, problem.X, max_derivative=2)
         S1, S2 = Phi @ problem.weights, Phi @ (problem.weights * problem.X)
         integrals = None
-        if not problem.uniform:
+        if full_system or not problem.uniform:
             integrals = galerkin.galerkin_integrals(Phi, d2Phi, problem.X, problem.weights,
                                                     problem.H_ref, problem.Z_ref, problem.J)
         return ModalBasis(r, Phi, dPhi, S1, S2, integrals)

@@ -16,15 +16,16 @@ from scipy.integrate import solve_ivp
 
 from afms_cli.cases.models import Transient
 from afms_cli.errors import SolverError
-from afms_cli.physics import cantilever, galerkin
+from afms_cli.physics import galerkin
 
 #: A transient has settled when its last period's mean is within this of the steady state.
 SETTLED_RTOL = 1e-3
 
 
 def _system(problem, basis):
-    Phi, dPhi, d2Phi = cantilever.mode_shapes(basis.r, problem.X, max_derivative=2)
-    S = galerkin.galerkin_integrals(Phi, d2Phi, problem.X, problem.weights, problem.H_ref, problem.Z_ref, problem.J)
+    if basis.integrals is None:  # a uniform flagellum's basis carries only the diagonal closed form
+        basis = type(basis).build(problem, basis.r.size, full_system=True)
+    Phi, dPhi, S = basis.Phi, basis.dPhi, basis.integrals
     gamma = float(problem.gamma(np.array([problem.f_ref]))[0])
     M, C, K = galerkin.transient_matrices(S, gamma)
     xi0a, theta_hat = problem.drive.amplitudes(np.array([problem.f_ref]), problem.length)
