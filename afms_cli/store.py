@@ -27,6 +27,8 @@ SCHEMA_VERSION = "1"
 KEY_LENGTH = 16
 #: Name of the file whose presence marks a finished run.
 SUMMARY_FILE = "summary.json"
+#: Permissions of written files (tempfile creates them 0600; results are for everyone who may read runs/).
+FILE_MODE = 0o644
 
 
 def canonical_json(value: Any) -> str:
@@ -54,6 +56,7 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
             stream.write(data)
             stream.flush()
             os.fsync(stream.fileno())
+        os.chmod(temporary, FILE_MODE)
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
@@ -79,6 +82,7 @@ def write_table(path: Path, columns: dict[str, Any], metadata: dict[str, str]) -
     os.close(handle)
     try:
         pq.write_table(table, temporary)
+        os.chmod(temporary, FILE_MODE)
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)

@@ -65,13 +65,23 @@ def test_beam1d_runs_then_answers_from_the_store(runner, app, tmp_path, initial_
     files = set(os.listdir(run_dir))
     assert {"case.yaml", "summary.json", "profile.parquet", "profile.png"} <= files
     metadata = pq.read_schema(os.path.join(run_dir, "profile.parquet")).metadata
-    assert json.loads(metadata[b"afms.case"])["points"][0]["flagellum"]["length"] == "0.00025 m"
+    assert json.loads(metadata[b"afms.case"])["flagellum"]["length"] == "0.00025 m"
     second = invoke(runner, app, "beam1d", case, "--json", "--runs", runs)
     again = json.loads(second.stdout)
     assert again["cached"] is True and again["case_hash"] == payload["case_hash"]
     assert again["v_um_s"] == payload["v_um_s"]
     forced = json.loads(invoke(runner, app, "beam1d", case, "--json", "--force", "--runs", runs).stdout)
     assert forced["cached"] is False and forced["v_um_s"] == payload["v_um_s"]
+
+
+def test_normalised_case_yaml_reruns_into_the_same_folder(runner, app, tmp_path):
+    """case.yaml of a run is itself a case file whose key is the run's key (normalisation is idempotent)."""
+    runs = tmp_path / "runs"
+    first = json.loads(invoke(runner, app, "beam1d", CONFIGS / "fig3-30.yaml", "--json", "--runs", runs).stdout)
+    again = json.loads(invoke(runner, app, "beam1d", os.path.join(first["run_dir"], "case.yaml"), "--json",
+                              "--runs", runs).stdout)
+    assert again["cached"] is True and again["case_hash"] == first["case_hash"]
+    assert len(first["points"]) == 62
 
 
 def test_json_mode_prints_only_json_on_stdout(runner, app, tmp_path, sec39_case):

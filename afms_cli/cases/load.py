@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import copy
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -87,27 +87,23 @@ class LoadedCase:
     scan_parameter: str | None
     scan_unit: str | None
     base: BaseModel
+    series_sets: list[dict] = field(default_factory=list)
+    scan_values: list = field(default_factory=list)
 
     def normalised(self) -> dict:
-        """The normalised case: the base, and what the scan and series change, in canonical units."""
-        out: dict[str, Any] = {"case": self.base.model_dump(mode="json", exclude_none=True)}
-        if any(point.series is not None for point in self.points):
-            out["series"] = sorted({p.series for p in self.points}, key=[p.series for p in self.points].index)
+        """The normalised case, itself a case file: the base sections in canonical units, and the series
+        overrides and scan values normalised the same way. Loading it again gives the same points."""
+        out: dict[str, Any] = self.base.model_dump(mode="json", exclude_none=True)
+        if self.series_sets:
+            out["series"] = [dict(member) for member in self.series_sets]
         if self.scan_parameter is not None:
-            values = []
-            for point in self.points:
-                if point.scan_value not in values:
-                    values.append(point.scan_value)
-            out["scan"] = {"parameter": self.scan_parameter, "unit": self.scan_unit, "values": values}
-        out["points"] = [point.case.model_dump(mode="json", exclude_none=True) for point in self.points]
+            out["scan"] = {"parameter": self.scan_parameter, "values": list(self.scan_values)}
         return out
 
     def identity(self) -> dict:
-        """What identifies the run: the normalised case without its titles (they change no result)."""
+        """What identifies the run: the normalised case without its title (it changes no result)."""
         out = self.normalised()
-        out["case"].pop("title", None)
-        for point in out["points"]:
-            point.pop("title", None)
+        out.pop("title", None)
         return out
 
 
@@ -353,6 +349,8 @@ def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...
         raise CaseError(f"scan x series expands to more than {MAX_POINTS} points; use afms sweep")
     points = []
     scan_unit = None
+    series_sets: list[dict] = []
+    scan_json: list = []
     for member in series_list or [None]:
         variant = copy.deepcopy(raw)
         if member is not None:
@@ -369,8 +367,21 @@ def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...
             scan_value = None
             if scan is not None:
                 scan_value, scan_unit = _scan_readback(case, scan.parameter)
+                if member is None or member is series_list[0]:  # the normalised scan values, once
+                    scan_json.append(_json_at(case, scan.parameter))
+            if member is not None and value is values[0]:  # the member's overrides, normalised
+                series_sets.append({"label": member.label, "set": {path: _json_at(case, path) for path in member.set}})
             points.append(CasePoint(series=member.label if member else None, scan_value=scan_value, case=case))
-    return LoadedCase(points=points, scan_parameter=scan.parameter if scan else None, scan_unit=scan_unit, base=base)
+    return LoadedCase(points=points, scan_parameter=scan.parameter if scan else None, scan_unit=scan_unit, base=base,
+                      series_sets=series_sets, scan_values=scan_json)
+
+
+def _json_at(case: BaseModel, path: str) -> Any:
+    """The normalised (JSON) value of a dotted field path of a validated case."""
+    node: Any = case.model_dump(mode="json", exclude_none=True)
+    for key in path.split("."):
+        node = node.get(key) if isinstance(node, dict) else None
+    return node
 
 
 def _scan_readback(case: BaseModel, path: str) -> tuple[Any, str | None]:

@@ -52,6 +52,7 @@ def save(fig, folder: Path, name: str) -> str:
     os.close(handle)
     try:
         fig.savefig(temporary, dpi=130)
+        os.chmod(temporary, 0o644)
         os.replace(temporary, path)
     finally:
         Path(temporary).unlink(missing_ok=True)
