@@ -18,6 +18,7 @@ from typing import Any, Callable
 
 from afms_cli import MODEL_VERSION, __version__
 from afms_cli.errors import AfmsError, NotBuiltError, SolverError
+from afms_cli.provenance import code_digest
 from afms_cli.registry import SOLVERS
 from afms_cli.store import (
     SCHEMA_VERSION,
@@ -138,6 +139,7 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         "case_hash": key,
         "afms_version": __version__,
         "model_version": MODEL_VERSION,
+        "code_digest": code_digest(),
         "schema_version": SCHEMA_VERSION,
         "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "source": None if isinstance(case, dict) else str(case),

@@ -1,8 +1,9 @@
 """The run store: one folder per (command, normalised case), `runs/<command>/<key>/`.
 
 The key is a SHA-256 of the canonical JSON of the command, the normalised case, the output schema
-version and the package's model version (afms_cli.MODEL_VERSION), so a change of the case, of the
-tables' layout or of the numerics gives a new folder. A folder is complete when it exists: it is
+version, the package's model version (afms_cli.MODEL_VERSION) and a digest of the result-determining
+code (afms_cli.provenance), so a change of the case, of the tables' layout or of the numerics gives a
+new folder. A folder is complete when it exists: it is
 written as a staging folder and renamed into place in one step (POSIX rename is atomic), and every
 file inside it is itself written to a temporary name and renamed.
 """
@@ -20,6 +21,7 @@ from pathlib import Path
 from typing import Any, Iterator
 
 from afms_cli import MODEL_VERSION, __version__
+from afms_cli.provenance import code_digest
 
 #: Version of the layout of run folders and tables; part of the key.
 SCHEMA_VERSION = "1"
@@ -37,12 +39,13 @@ def canonical_json(value: Any) -> str:
 
 
 def case_key(command: str, normalised_case: dict) -> str:
-    """The run folder's key for a command and a normalised case."""
+    """The run folder's key for a command and a normalised case (and the code that computes it)."""
     payload = {
         "command": command,
         "case": normalised_case,
         "schema_version": SCHEMA_VERSION,
         "model_version": MODEL_VERSION,
+        "code_digest": code_digest(),
     }
     return hashlib.sha256(canonical_json(payload).encode()).hexdigest()[:KEY_LENGTH]
 
@@ -167,5 +170,6 @@ def run_metadata(command: str, key: str, normalised_case: dict) -> dict[str, str
         "afms.case": canonical_json(normalised_case),
         "afms.schema_version": SCHEMA_VERSION,
         "afms.model_version": MODEL_VERSION,
+        "afms.code_digest": code_digest(),
         "afms.version": __version__,
     }

@@ -74,3 +74,41 @@ def test_non_finite_results_are_refused(tmp_path, initial_case, monkeypatch):
     with pytest.raises(SolverError, match="non-finite"):
         runs_module.run("beam1d", initial_case, runs_root=tmp_path)
     assert not (tmp_path / "beam1d").exists() or not any((tmp_path / "beam1d").iterdir())
+
+
+def _key(raw):
+    from afms_cli.cases.load import load_case
+    from afms_cli.cases.models import Beam1DCase
+
+    return store.case_key("beam1d", load_case(raw, Beam1DCase).identity())
+
+
+@pytest.mark.parametrize("section, change", [
+    ("numerics", {"modes": 17}),
+    ("numerics", {"rtol": 1e-5}),
+    ("numerics", {"method": "exact"}),
+    ("numerics", {"transient": {"periods": 5}}),
+    ("drag", {"profile": "averaged"}),
+    ("outputs", {"profile_instants": 8}),
+    ("fluid", {"viscosity": "0.03 Pa*s"}),
+    ("head", {"radius": "20 um"}),
+    ("material", {"youngs_modulus": "201 MPa", "density": "1200 kg/m^3", "loss_factor": 0}),
+    ("actuation", {"frequency": "1.95 MHz", "pressure": "60 kPa", "head_motion": "droplet-phi90"}),
+    ("scan", {"parameter": "flagellum.length", "values": ["250 um", "260 um"]}),
+    ("series", [{"label": "a", "set": {"material.loss_factor": 0.01}}]),
+])
+def test_every_section_of_a_real_case_enters_its_key(initial_case, section, change):
+    changed = {**initial_case, section: change}
+    assert _key(changed) != _key(initial_case)
+
+
+def test_title_and_equivalent_units_do_not_change_the_key(initial_case):
+    same = {**initial_case, "title": "another title",
+            "flagellum": {"length": "0.25 mm", "diameter_ratio": 0.1}}
+    assert _key(same) == _key(initial_case)
+
+
+def test_code_digest_enters_the_key(initial_case, monkeypatch):
+    key = _key(initial_case)
+    monkeypatch.setattr(store, "code_digest", lambda: "0000000000000000")
+    assert _key(initial_case) != key

@@ -17,13 +17,26 @@ def test_cauchy_euler_roots_solve_eq_a5(rng):
     assert np.max(np.abs(residual)) < 1e-9 * np.max(np.abs(c))
 
 
-def test_cauchy_euler_profile_meets_boundary_conditions():
-    X = np.array([0.0, 1.0 - 1e-6, 1.0])
-    xi, dxi = cauchy_euler.profile(2e-3, np.pi * 0.1**4 / 64, 0.0, 0.9, 0.1, 0.02 - 0.01j, X)
-    assert xi[0] == pytest.approx(0.1, rel=1e-10)
-    assert dxi[0] == pytest.approx(0.02 - 0.01j, rel=1e-10)
-    # free end: the slope stops changing (zero moment) -> d(slope)/dX ~ 0
-    assert abs(dxi[2] - dxi[1]) / 1e-6 < 1e-3 * abs(dxi[0]) / 1e-2
+@pytest.mark.parametrize("lam, gamma", [(0.3, 0.0), (0.9, 0.0), (0.99, 0.05)])
+def test_cauchy_euler_solution_meets_equation_and_boundary_conditions(lam, gamma):
+    """Eq A.3: the ODE in h and its four conditions, with exact derivatives of the power basis."""
+    Z, J0, xi0a, theta = 2e-3, np.pi * 0.1**4 / 64, 0.1, 0.02 - 0.01j
+    r, G, h_ref = cauchy_euler.solution(Z, J0, gamma, lam, xi0a, theta)
+
+    def derivative(h, order):  # d^order/dh^order of sum G (h / h_ref)^r
+        falling = np.prod([r - k for k in range(order)], axis=0) if order else np.ones_like(r)
+        return np.sum(G * falling * (h / h_ref) ** r / h**order)
+
+    h_tip = 1 - lam
+    assert derivative(1.0, 0) == pytest.approx(xi0a, rel=1e-12)
+    assert derivative(1.0, 1) == pytest.approx(-theta / lam, rel=1e-12)
+    scale = max(abs(derivative(h_tip, 0)), xi0a)
+    assert abs(derivative(h_tip, 2)) * h_tip**2 < 1e-10 * scale  # zero moment at the tip
+    assert abs(derivative(h_tip, 3)) * h_tip**3 < 1e-10 * scale  # zero shear at the tip
+    for h in (0.95, 0.5 + lam / 2, h_tip + 0.01):  # J0 (1 + i gamma) lam^4 (h^4 xi_hh)_hh + i 2 pi Z xi = 0
+        bending = h**4 * derivative(h, 4) + 8 * h**3 * derivative(h, 3) + 12 * h**2 * derivative(h, 2)
+        residual = J0 * (1 + 1j * gamma) * lam**4 * bending + 2j * np.pi * Z * derivative(h, 0)
+        assert abs(residual) < 1e-9 * abs(2j * np.pi * Z * derivative(h, 0))
 
 
 def _galerkin_motility(lam, n_modes, Z=2e-3, J0=np.pi * 0.1**4 / 64, xi0a=0.1, theta=0.0 + 0j):
@@ -47,7 +60,7 @@ def test_galerkin_converges_to_appendix_a_with_modes(lam):
     exact = _appendix_a_motility(lam)
     errors = [abs(_galerkin_motility(lam, n) - exact) / abs(exact) for n in (8, 16, 32, 64)]
     assert all(b < a for a, b in zip(errors, errors[1:]))
-    assert errors[-1] < 2e-4
+    assert errors[-1] < 1e-6  # measured 5e-9 (lambda 0.3) and 9e-8 (lambda 0.9)
 
 
 def test_galerkin_of_a_uniform_flagellum_is_the_diagonal_closed_form(initial_case):
@@ -61,6 +74,39 @@ def test_galerkin_of_a_uniform_flagellum_is_the_diagonal_closed_form(initial_cas
     diagonal = beam1d.response(problem, "modal", basis, f)["velocity"]
     general = beam1d.response(tapered_view, "modal", full_basis, f)["velocity"]
     np.testing.assert_allclose(general, diagonal, rtol=1e-9)
+
+
+def _shooting_natural_frequencies(H, J, guesses):
+    """Natural frequencies of (J xi'')'' = 4 pi^2 f^2 H xi, clamped-free, by shooting (independent of modes).
+
+    H, J : callables of X (dimensionless at f = 1); guesses : approximate f (dimensionless).
+    """
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import brentq
+
+    def tip_determinant(f):
+        def rhs(X, y):  # y = (xi, xi', M = J xi'', M')
+            return [y[1], y[2] / J(X), y[3], 4 * np.pi**2 * f**2 * H(X) * y[0]]
+
+        ends = [solve_ivp(rhs, (0, 1), start, rtol=1e-12, atol=1e-14).y[:, -1] for start in ([0, 0, 1, 0], [0, 0, 0, 1])]
+        return ends[0][2] * ends[1][3] - ends[0][3] * ends[1][2]
+
+    return [brentq(tip_determinant, g * 0.97, g * 1.03, xtol=1e-13 * g) for g in guesses]
+
+
+def test_tapered_natural_frequencies_match_shooting(sec39_case):
+    """Galerkin eigenvalues of a tapered beam (Eq 3.49's generalisation) against an ODE shooting solution."""
+    case = validated({**sec39_case, "flagellum": {**sec39_case["flagellum"], "taper": 0.6, "taper_power": 2}})
+    problem = beam1d.build_problem(case, 240)
+    basis = beam1d.ModalBasis.build(problem, 40)
+    galerkin_f = galerkin.natural_frequency_ratios(basis.integrals)[:4]
+    d0, L, lam = 25e-6, 180e-6, 0.6
+    rho, E = 1200.0, 10e6
+    h = lambda X: 1 - lam * X**2  # noqa: E731
+    H = lambda X: rho * np.pi * (d0 * h(X)) ** 2 / 4 * problem.f_ref**2 / E  # noqa: E731  (Eq 3.23 at f_ref)
+    J = lambda X: np.pi * (d0 * h(X)) ** 4 / 64 / L**4  # noqa: E731
+    shooting = _shooting_natural_frequencies(H, J, galerkin_f)
+    np.testing.assert_allclose(galerkin_f, shooting, rtol=1e-6)
 
 
 def test_tapered_natural_frequencies_reduce_to_eq_3_49(initial_case):
@@ -77,9 +123,9 @@ def test_solver_routes_agree_for_massless_linear_taper(sec39_case):
     raw = copy.deepcopy(sec39_case)
     raw["material"].update(density="0 kg/m^3", loss_factor=0)
     raw["drag"] = {"profile": "averaged"}
-    modal = beam1d.solve_point(validated({**raw, "numerics": {"modes": 60}})).summary["v_um_s"]
+    modal = beam1d.solve_point(validated({**raw, "numerics": {"modes": 100}})).summary["v_um_s"]
     closed = beam1d.solve_point(validated({**raw, "numerics": {"method": "cauchy_euler"}})).summary["v_um_s"]
-    assert modal == pytest.approx(closed, rel=2e-4)
+    assert modal == pytest.approx(closed, rel=2e-7)  # measured 6e-8 with 100 modes (1.3e-6 with 60)
 
 
 def test_modal_convergence_in_modes_for_a_taper(sec39_case):

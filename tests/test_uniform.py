@@ -66,21 +66,37 @@ def test_exact_series_and_exponential_forms_agree_at_their_boundary():
         np.testing.assert_allclose(a[1], b[1], rtol=1e-9, atol=1e-16)
 
 
-def test_exact_profile_satisfies_boundary_conditions_and_equation():
-    """xi(0) = xi0a, xi'(0) = theta_hat; the ODE residual by 4th differences is small."""
-    X = np.linspace(0, 1, 2001)
-    Sp, wns, gamma = 4.0, 50.0, 0.01
-    xi, dxi = uniform.exact_profile(np.array([Sp**4]), wns**2, gamma, 1e-4, 2e-4j, X)
-    assert xi[0, 0] == pytest.approx(1e-4, rel=1e-10)
-    assert dxi[0, 0] == pytest.approx(2e-4j, rel=1e-10)
-    h = X[1] - X[0]
-    d4 = (xi[0, 4:] - 4 * xi[0, 3:-1] + 6 * xi[0, 2:-2] - 4 * xi[0, 1:-3] + xi[0, :-4]) / h**4
+def _tip_derivatives(dxi, X, width=0.02, degree=10):
+    """Second and third derivatives of xi at X = 1, from the exact slope near the tip (polynomial fit)."""
+    near = X >= 1 - width
+    out = []
+    for part in (dxi.real, dxi.imag):
+        poly = np.polynomial.Polynomial.fit(X[near], part[near], degree)
+        out.append((poly.deriv(1)(1.0), poly.deriv(2)(1.0)))
+    return complex(out[0][0], out[1][0]), complex(out[0][1], out[1][1])
+
+
+@pytest.mark.parametrize("Sp, wns, gamma", [(4.0, 50.0, 0.01), (1.0, 0.0, 0.0), (9.0, 1798.0, 0.0)])
+def test_exact_profile_satisfies_boundary_conditions_and_equation(Sp, wns, gamma):
+    """xi(0) = xi0a, xi'(0) = theta_hat, zero moment and shear at X = 1, and (1 + i gamma) xi'''' = k^4 xi."""
+    X = np.linspace(0, 1, 4001)
+    xi, dxi = (a[0] for a in uniform.exact_profile(np.array([Sp**4]), wns**2, gamma, 1e-4, 2e-4j, X))
+    assert xi[0] == pytest.approx(1e-4, rel=1e-10)
+    assert dxi[0] == pytest.approx(2e-4j, rel=1e-10)
     k4 = (wns**2 - 1j * Sp**4) / (1 + 1j * gamma)
-    residual = np.abs(d4 - k4 * xi[0, 2:-2]).max() / np.abs(k4 * xi[0]).max()
-    assert residual < 1e-4
-    # free end: zero moment and shear, checked by one-sided differences of the slope
-    d2_end = (dxi[0, -1] - dxi[0, -2]) / h
-    assert abs(d2_end) < 1e-2 * np.abs(k4) ** 0.5 * np.abs(xi[0]).max()
+    k = abs(k4) ** 0.25
+    second, third = _tip_derivatives(dxi, X)
+    scale = np.abs(xi).max()
+    assert abs(second) < 1e-6 * max(k, 1) ** 2 * scale
+    assert abs(third) < 1e-5 * max(k, 1) ** 3 * scale
+    # ODE residual by fourth differences on a grid with k h = 0.05 or finer (truncation ~ (k h)^2 / 6,
+    # round-off ~ 16 eps / (k h)^4: both far below the bound)
+    Xc = np.linspace(0, 1, max(101, int(20 * k) + 1))
+    xc = uniform.exact_profile(np.array([Sp**4]), wns**2, gamma, 1e-4, 2e-4j, Xc)[0][0]
+    h = Xc[1] - Xc[0]
+    d4 = (xc[4:] - 4 * xc[3:-1] + 6 * xc[2:-2] - 4 * xc[1:-3] + xc[:-4]) / h**4
+    residual = np.abs(d4 - k4 * xc[2:-2]).max() / np.abs(k4 * xc).max()
+    assert residual < 1e-3
 
 
 def test_small_mass_tends_to_massless_hyperdiffusion():

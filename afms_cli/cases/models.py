@@ -185,7 +185,8 @@ class Drag(Section):
     """How the resistive-force drag is applied along the flagellum."""
 
     profile: Literal["local", "averaged"] = Field(
-        "local", title="local: c(x) from d_s(x); averaged: length means of c_par, c_perp (Appendix A)"
+        "local", title="normal drag in the beam equation: local c_perp(d_s(x)), or its length mean as Appendix A "
+        "takes it (the thrust of Eq 3.30 always uses the local coefficients)"
     )
 
 
@@ -281,6 +282,8 @@ class Beam1DCase(Section):
                 raise ValueError(f"'groups' describes the swimmer by itself; remove {', '.join(given)}")
             if self.numerics.method == "cauchy_euler":
                 raise ValueError("numerics.method cauchy_euler needs a tapered flagellum, not 'groups'")
+            if self.numerics.transient is not None and self.numerics.method != "modal":
+                raise ValueError("numerics.transient integrates the modal equations: use numerics.method modal")
             return self
         missing = [name for name, section in physical.items() if section is None]
         if missing:
@@ -294,7 +297,8 @@ class Beam1DCase(Section):
             if self.material.density != 0.0:
                 raise ValueError("numerics.method cauchy_euler (Appendix A) is massless: set material.density: 0")
             if self.drag.profile != "averaged":
-                raise ValueError("numerics.method cauchy_euler (Appendix A) uses the length-averaged drag: set drag.profile: averaged")
+                raise ValueError("numerics.method cauchy_euler (Appendix A) takes the length-averaged normal drag in "
+                                 "the beam equation: set drag.profile: averaged")
         if self.numerics.transient is not None and self.actuation.band is not None:
             raise ValueError("numerics.transient needs a single actuation.frequency, not a band")
         if self.numerics.transient is not None and method != "modal":

@@ -38,8 +38,8 @@ def characteristic_roots(c):
     return np.concatenate([-0.5 + s, -0.5 - s], axis=-1)
 
 
-def profile(normal_drag_mean, root_stiffness, loss_factor, taper, xi0a, theta_hat, X):
-    """Steady profile of a massless linearly tapered flagellum (Appendix A).
+def solution(normal_drag_mean, root_stiffness, loss_factor, taper, xi0a, theta_hat):
+    """Roots and coefficients of xi_hat(h) = sum_m G_m (h / h_ref_m)^r_m (Eq A.4, A.6).
 
     Parameters
     ----------
@@ -53,12 +53,12 @@ def profile(normal_drag_mean, root_stiffness, loss_factor, taper, xi0a, theta_ha
         lambda, 0 < lambda < 1.
     xi0a : ndarray, shape (...)
     theta_hat : complex ndarray, shape (...)
-    X : ndarray, shape (n_x,)
 
     Returns
     -------
-    xi_hat, dxi_hat : complex ndarray, shape (..., n_x)
-        Profile and its X-derivative.
+    roots, coefficients, h_ref : complex ndarray, shape (..., 4)
+        h_ref is the tip h = 1 - lambda for decaying powers and 1 otherwise, so that every basis
+        function is at most 1 in modulus on the flagellum.
     """
     if not 0.0 < taper < 1.0:
         raise ValueError("the Cauchy-Euler solution needs 0 < lambda < 1")
@@ -67,13 +67,11 @@ def profile(normal_drag_mean, root_stiffness, loss_factor, taper, xi0a, theta_ha
     c = 2j * np.pi * np.broadcast_to(normal_drag_mean, shape) / (
         (1.0 + 1j * np.broadcast_to(loss_factor, shape)) * root_stiffness * taper**4
     )
-    roots = characteristic_roots(c)  # (..., 4)
+    r = characteristic_roots(c)  # (..., 4)
     h_tip = 1.0 - taper
-    # Basis (h / h_ref)^r with h_ref = h_tip for decaying powers, so that every basis function is <= 1.
-    h_ref = np.where(roots.real < 0.0, h_tip, 1.0)
-    at_root = (1.0 / h_ref) ** roots  # value at h = 1
-    at_tip = (h_tip / h_ref) ** roots
-    r = roots
+    h_ref = np.where(r.real < 0.0, h_tip, 1.0)
+    at_root = (1.0 / h_ref) ** r  # value at h = 1
+    at_tip = (h_tip / h_ref) ** r
     system = np.stack(
         [
             at_root,
@@ -86,9 +84,27 @@ def profile(normal_drag_mean, root_stiffness, loss_factor, taper, xi0a, theta_ha
     xi0a = np.broadcast_to(np.asarray(xi0a, complex), shape)
     theta_hat = np.broadcast_to(np.asarray(theta_hat, complex), shape)
     rhs = np.stack([xi0a, -theta_hat / taper, np.zeros(shape, complex), np.zeros(shape, complex)], axis=-1)
-    coeff = np.linalg.solve(system, rhs[..., None])[..., 0]  # (..., 4)
+    coefficients = np.linalg.solve(system, rhs[..., None])[..., 0]
+    return r, coefficients, h_ref
+
+
+def profile(normal_drag_mean, root_stiffness, loss_factor, taper, xi0a, theta_hat, X):
+    """Steady profile of a massless linearly tapered flagellum (Appendix A).
+
+    Parameters
+    ----------
+    normal_drag_mean, root_stiffness, loss_factor, taper, xi0a, theta_hat
+        As for `solution`.
+    X : ndarray, shape (n_x,)
+
+    Returns
+    -------
+    xi_hat, dxi_hat : complex ndarray, shape (..., n_x)
+        Profile and its X-derivative.
+    """
+    r, coefficients, h_ref = solution(normal_drag_mean, root_stiffness, loss_factor, taper, xi0a, theta_hat)
     h = 1.0 - taper * np.asarray(X, float)
     basis = (h[None, :] / h_ref[..., None]) ** r[..., None]  # (..., 4, n_x)
-    xi_hat = np.einsum("...j,...jx->...x", coeff, basis)
-    dxi_dh = np.einsum("...j,...jx->...x", coeff * r, basis) / h
+    xi_hat = np.einsum("...j,...jx->...x", coefficients, basis)
+    dxi_dh = np.einsum("...j,...jx->...x", coefficients * r, basis) / h
     return xi_hat, -taper * dxi_dh

@@ -11,10 +11,20 @@ from afms_cli.plots.common import display_unit, figure, legend_if_labelled, save
 from afms_cli.store import read_table
 
 
-def _groups(table):
-    if "series" in table.columns:
-        return [(label, table[table["series"] == label]) for label in dict.fromkeys(table["series"])]
-    return [(None, table)]
+#: Most curves drawn in one response plot (a scan of a band draws one curve per scan value).
+MAX_CURVES = 12
+
+
+def _groups(table, by=("series",)):
+    """(label, rows) for each combination of the `by` columns present in the table."""
+    columns = [column for column in by if column in table.columns]
+    if not columns:
+        return [(None, table)]
+    groups = []
+    for key, part in table.groupby(columns, sort=False):
+        key = key if isinstance(key, tuple) else (key,)
+        groups.append((", ".join(str(k) for k in key), part))
+    return groups
 
 
 def _tables(folder: Path) -> dict:
@@ -41,12 +51,15 @@ def plot_run(folder: Path, summary: dict) -> list[str]:
 def _response(folder, tables, column, label, name) -> str:
     response = tables["response"]
     fig, ax = figure()
-    for series, part in _groups(response):
-        ax.plot(part["f_Hz"] * 1e-6, part[column], lw=1.0, label=series)
+    groups = _groups(response, by=("series", "scan_value"))
+    for label, part in groups[:MAX_CURVES]:
+        ax.plot(part["f_Hz"] * 1e-6, part[column], lw=1.0, label=label)
+    if len(groups) > MAX_CURVES:
+        ax.set_title(f"first {MAX_CURVES} of {len(groups)} curves", fontsize=8, loc="right")
     low, high = response["f_Hz"].min(), response["f_Hz"].max()
     natural = tables.get("natural_frequencies")
     if natural is not None:
-        shown = natural if "series" not in natural.columns else natural[natural["series"] == natural["series"].iloc[0]]
+        _, shown = _groups(natural, by=("series", "scan_value"))[0]  # the first point's natural frequencies
         for f_n in shown["f_Hz"]:
             if low <= f_n <= high:  # Eq 3.49: every formant lies on a natural frequency
                 ax.axvline(f_n * 1e-6, color="0.6", ls=":", lw=0.8)

@@ -1,4 +1,4 @@
-"""Shared plotting helpers: a headless figure, display units, saving atomically."""
+"""Shared plotting helpers: a headless figure (matplotlib's Figure, no pyplot), display units, atomic saving."""
 
 from __future__ import annotations
 
@@ -15,13 +15,11 @@ DISPLAY_UNITS = (
 
 
 def figure(width: float = 6.4, height: float = 4.2):
-    """A new figure and axes on the Agg backend (no display needed)."""
-    import matplotlib
+    """A new figure and axes, outside pyplot: no display needed, and the user's backend is left alone."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt.subplots(figsize=(width, height), constrained_layout=True)
+    fig = Figure(figsize=(width, height), layout="constrained")
+    return fig, fig.subplots()
 
 
 def display_unit(unit: str | None, values) -> tuple[str, float]:
@@ -44,9 +42,7 @@ def legend_if_labelled(ax, **kwargs) -> None:
 
 
 def save(fig, folder: Path, name: str) -> str:
-    """Save a figure as PNG in folder (atomically) and close it; returns the file name."""
-    import matplotlib.pyplot as plt
-
+    """Save a figure as PNG in folder (atomically); returns the file name."""
     path = Path(folder) / name
     handle, temporary = tempfile.mkstemp(prefix=f".{name}.", suffix=".png", dir=folder)
     os.close(handle)
@@ -56,5 +52,4 @@ def save(fig, folder: Path, name: str) -> str:
         os.replace(temporary, path)
     finally:
         Path(temporary).unlink(missing_ok=True)
-        plt.close(fig)
     return name

@@ -35,6 +35,8 @@ from afms_cli.solvers.peaks import locate_peaks
 FREQUENCY_CHUNK = 2048
 #: Largest number of modes the automatic choice goes to.
 MAX_AUTO_MODES = 120
+#: Most modes a case may give (cases.models.MAX_MODES).
+MAX_MODES = 200
 #: Smallest number of modes the automatic choice starts from.
 AUTO_MODES_START = 8
 #: Quadrature points of the exact and Cauchy-Euler routes (smooth integrands; checked against 1.5x).
@@ -154,14 +156,14 @@ def build_problem(case: Beam1DCase, n_quadrature: int) -> BeamProblem:
     area, second_moment = taper.circular_section(diameter)
     c_par, c_perp = rft_drag_coefficients(fluid.viscosity, L, diameter)  # Eq 3.20-3.21
     area_root, second_moment_root = taper.circular_section(d0)
-    c_perp_root = rft_drag_coefficients(fluid.viscosity, L, d0)[1]
-    if case.drag.profile == "averaged":  # Appendix A: length means of the drag coefficients
-        c_par = np.full_like(X, c_par @ weights)
-        c_perp = np.full_like(X, c_perp @ weights)
-        c_perp_root = float(c_perp[0])
+    c_perp_beam = c_perp  # normal drag in the beam equation (Eq 3.24)
+    if case.drag.profile == "averaged":  # Appendix A: Z = (f/E) int c_perp dX in the beam equation only;
+        c_perp_beam = np.full_like(X, c_perp @ weights)  # the thrust (Eq 3.30) keeps the local coefficients
+    c_perp_root = float(c_perp_beam[0]) if case.drag.profile == "averaged" else float(
+        rft_drag_coefficients(fluid.viscosity, L, d0)[1])
     E = mat.youngs_modulus
     H = mat.density * area * f_ref**2 / E  # Eq 3.23
-    Z = c_perp * f_ref / E
+    Z = c_perp_beam * f_ref / E
     J = second_moment / L**4
     head_drag = sphere_drag_coefficient(fluid.viscosity, case.head.radius)  # Eq 3.27
     axial_drag = propulsion.axial_drag_coefficient(c_par, weights, L, head_drag)
@@ -536,8 +538,23 @@ def _solve_point(case: Beam1DCase, progress: Callable[[str], None]) -> PointResu
         transient_summary, transient_table = integrate(problem, basis, case.numerics.transient, summary, progress)
         summary["transient"] = transient_summary
         tables["transient"] = transient_table
-    warnings = _validity(case, problem, summary, f_best)
+    warnings = _validity(case, problem, summary, f_best) + _convergence_warnings(case, summary["convergence"])
     return PointResult(summary=summary, tables=tables, warnings=warnings)
+
+
+def _convergence_warnings(case: Beam1DCase, report: dict) -> list[ValidityWarning]:
+    """Warnings when the modal solution is not converged to numerics.rtol (modes, or against the exact route)."""
+    rtol = case.numerics.rtol
+    warnings = []
+    if report["modes_converged"] is False:
+        warnings.append(ValidityWarning(
+            "modal_convergence", f"with {report['modes']} modes v still changes by {report['modal_rel_change']:.2e} "
+            f"relative when modes are added, above numerics.rtol = {rtol:g}; give more modes"))
+    if report.get("exact_rel_diff", 0.0) > 10 * rtol:
+        warnings.append(ValidityWarning(
+            "modal_vs_exact", f"the modal solution differs from the exact uniform solution by "
+            f"{report['exact_rel_diff']:.2e} relative (above 10 x numerics.rtol); give more modes or method: exact"))
+    return warnings
 
 
 def _convergence(case: Beam1DCase, resolution: Resolution, problem: BeamProblem, basis, frequency: float) -> dict:
@@ -548,10 +565,17 @@ def _convergence(case: Beam1DCase, resolution: Resolution, problem: BeamProblem,
     finer_quad = build_problem(case, int(1.5 * resolution.quadrature))
     finer_basis = ModalBasis.build(finer_quad, basis.r.size) if basis is not None else None
     finer = float(headline(finer_quad, response(finer_quad, method, finer_basis, f))[0])
+    modal_change, converged = resolution.modal_change, resolution.converged
+    if method == "modal" and modal_change is None:  # modes given: measure the change with more modes here
+        n = basis.r.size
+        other = n + max(4, n // 4) if n + max(4, n // 4) <= MAX_MODES else n - max(4, n // 4)
+        other_value = float(headline(problem, response(problem, method, ModalBasis.build(problem, other), f))[0])
+        modal_change = abs(other_value - here) / abs(here) if here != 0 else 0.0
+        converged = modal_change <= case.numerics.rtol
     report = {
         "modes": resolution.modes,
-        "modes_converged": resolution.converged,
-        "modal_rel_change": resolution.modal_change,
+        "modes_converged": converged,
+        "modal_rel_change": modal_change,
         "quadrature_points": resolution.quadrature,
         "quadrature_rel_change": abs(finer - here) / abs(finer) if finer != 0 else 0.0,
     }
