@@ -173,7 +173,7 @@ def format_validation_error(error: ValidationError, prefix: str = "", model_cls=
     inputs: dict[str, Any] = {}
     for item in error.errors():
         parts = [str(p) for p in item["loc"] if not (isinstance(p, str) and (p in tags or _TYPE_TOKEN.match(p)))]
-        location = ".".join(parts) if parts else "(case)"
+        location = ".".join(parts)  # empty for a whole-case check, whose message names its fields
         if prefix:
             location = f"{prefix}.{location}" if parts else prefix
         kind = item["type"]
@@ -196,10 +196,11 @@ def format_validation_error(error: ValidationError, prefix: str = "", model_cls=
         inputs.setdefault(location, item.get("input"))
     lines = []
     for location, messages in by_location.items():
+        lead = f"{location}: " if location else ""
         if len(messages) == 1:
-            lines.append(f"{location}: {messages[0]}")
+            lines.append(f"{lead}{messages[0]}")
         else:
-            lines.append(f"{location}: invalid value {inputs[location]!r} ({'; or '.join(messages)})")
+            lines.append(f"{lead}invalid value {inputs[location]!r} ({'; or '.join(messages)})")
     return lines
 
 
