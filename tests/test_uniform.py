@@ -113,10 +113,13 @@ def test_small_mass_tends_to_massless_hyperdiffusion():
     assert d1 / d_half == pytest.approx(4.0, rel=0.05)
 
 
-def test_massless_motility_saturates_near_thesis_value():
-    """Fig 3-21: the massless V_cs (units of 1e-6) rises with S_p to about 0.014 (xi0a = theta0a = 1e-4)."""
+def test_massless_motility_rises_and_saturates():
+    """Fig 3-21: the massless V_cs rises with S_p and saturates (xi0a = theta0a = 1e-4).
+
+    Regression pin of our value, 0.01453 (units of 1e-6) at S_p = 20; the thesis reads 0.014 off its figure.
+    """
     X, w = cantilever.gauss_legendre_unit(400)
     v = [_motility(*uniform.exact_profile(np.array([Sp**4]), 0.0, 0.0, 1e-4, -1e-4, X), w) * 1e6
          for Sp in (2.0, 5.0, 10.0, 20.0)]
     assert np.all(np.diff(v) > 0)
-    assert v[-1] == pytest.approx(0.0145, abs=0.001)
+    assert v[-1] == pytest.approx(0.01453, rel=1e-3)
