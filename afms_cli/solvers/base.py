@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from afms_cli.physics.acoustics import pressure_from_intensity
+
 
 @dataclass(frozen=True)
 class ValidityWarning:
@@ -41,3 +43,10 @@ class PointResult:
     summary: dict[str, Any]
     tables: dict[str, dict[str, Any]] = field(default_factory=dict)
     warnings: list[ValidityWarning] = field(default_factory=list)
+
+
+def acoustic_pressure(actuation, fluid) -> float:
+    """Pressure amplitude in Pa of a case's drive: given, or from its intensity (Eq 3.1)."""
+    if actuation.pressure is not None:
+        return actuation.pressure
+    return float(pressure_from_intensity(actuation.intensity, fluid.density, fluid.sound_speed))

@@ -26,9 +26,8 @@ from afms_cli.cases.models import Beam1DCase, HeadCoefficients
 from afms_cli.cases.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
 from afms_cli.errors import SolverError
 from afms_cli.physics import cantilever, cauchy_euler, galerkin, propulsion, taper, uniform
-from afms_cli.physics.acoustics import pressure_from_intensity
 from afms_cli.physics.drag import rft_drag_coefficients, sphere_drag_coefficient
-from afms_cli.solvers.base import PointResult, ValidityWarning
+from afms_cli.solvers.base import PointResult, ValidityWarning, acoustic_pressure
 from afms_cli.solvers.peaks import locate_peaks
 
 #: Frequencies evaluated at once (bounds memory: chunk x quadrature points complex arrays).
@@ -169,9 +168,7 @@ def build_problem(case: Beam1DCase, n_quadrature: int) -> BeamProblem:
     axial_drag = propulsion.axial_drag_coefficient(c_par, weights, L, head_drag)
     motion = case.actuation.head_motion
     if isinstance(motion, HeadCoefficients):
-        act = case.actuation
-        p = act.pressure if act.pressure is not None else float(
-            pressure_from_intensity(act.intensity, fluid.density, fluid.sound_speed))  # Eq 3.1
+        p = acoustic_pressure(case.actuation, case.fluid)
         drive = Drive(motion.K_u * p, motion.K_theta * p, np.deg2rad(motion.phi_h), per_frequency=True)  # Eq 3.2
     else:
         drive = Drive(motion.y0a, motion.theta0a, np.deg2rad(motion.phi_h), per_frequency=False)
@@ -228,15 +225,13 @@ def beat(problem: BeamProblem, method: str, basis: ModalBasis | None, frequency:
     gamma = problem.gamma(frequency)
     xi0a, theta_hat = problem.drive.amplitudes(frequency, problem.length)
     X = problem.X if X_eval is None else X_eval
-    if method == "exact":
-        sperm4 = 2 * np.pi * problem.Z_root * ratio / problem.J_root  # Eq 3.47
-        resonance2 = 4 * np.pi**2 * problem.H_root * ratio**2 / problem.J_root  # Eq 3.48
-        return uniform.exact_profile(sperm4, resonance2, gamma, xi0a, theta_hat, X)
     if method == "cauchy_euler":
         return cauchy_euler.profile(problem.Z_ref[0] * ratio, problem.J_root, gamma, problem.taper, xi0a, theta_hat, X)
+    sperm4 = 2 * np.pi * problem.Z_root * ratio / problem.J_root  # S_p^4, Eq 3.47 (root section)
+    resonance2 = 4 * np.pi**2 * problem.H_root * ratio**2 / problem.J_root  # omega_ns^2, Eq 3.48
+    if method == "exact":
+        return uniform.exact_profile(sperm4, resonance2, gamma, xi0a, theta_hat, X)
     if problem.uniform:
-        sperm4 = 2 * np.pi * problem.Z_root * ratio / problem.J_root
-        resonance2 = 4 * np.pi**2 * problem.H_root * ratio**2 / problem.J_root
         a = uniform.modal_coefficients(sperm4, resonance2, gamma, xi0a, theta_hat, basis.r, basis.S1, basis.S2)
     else:
         a = galerkin.harmonic_coefficients(basis.integrals, ratio, gamma, xi0a, theta_hat)
@@ -395,11 +390,13 @@ def _profile_table(problem: BeamProblem, method: str, basis, frequency: float, c
     return table
 
 
-def _validity(case: Beam1DCase, problem: BeamProblem, scalars: dict, frequency: float) -> list[ValidityWarning]:
+def _validity(case: Beam1DCase, problem: BeamProblem, frequencies: np.ndarray, values: dict) -> list[ValidityWarning]:
+    """Warnings for the bounds of the model crossed anywhere in the case's frequencies."""
     warnings = []
-    if scalars["max_slope_rad"] > SLOPE_BOUND:
+    max_slope = float(np.max(values["max_slope"]))
+    if max_slope > SLOPE_BOUND:
         warnings.append(ValidityWarning(
-            "linear_beam", f"slope amplitude {scalars['max_slope_rad']:.3g} rad exceeds {SLOPE_BOUND} rad: the "
+            "linear_beam", f"slope amplitude {max_slope:.3g} rad exceeds {SLOPE_BOUND} rad: the "
             "small-rotation beam (Eq 3.6) and the linear velocity of Eq 3.29 are outside their validity"))
     if not problem.dimensional:
         return warnings
@@ -409,26 +406,28 @@ def _validity(case: Beam1DCase, problem: BeamProblem, scalars: dict, frequency: 
         warnings.append(ValidityWarning(
             "rft_slenderness", f"d_s/L = {slenderness:.3g} exceeds {SLENDERNESS_BOUND}: RFT drag (Eq 3.20-3.21) "
             "assumes a slender flagellum (Sec 3.4, 3.6)"))
-    reynolds = fluid.density * abs(scalars["v_um_s"]) * 1e-6 * flag.length / fluid.viscosity
+    reynolds = fluid.density * float(np.max(np.abs(values["velocity"]))) * flag.length / fluid.viscosity
     if reynolds > REYNOLDS_BOUND:
         warnings.append(ValidityWarning(
             "reynolds", f"swimming Reynolds number rho0 v L / mu = {reynolds:.3g} exceeds {REYNOLDS_BOUND}: "
             "RFT assumes Stokes flow"))
-    unsteady = fluid.density * 2 * np.pi * frequency * (flag.root_diameter / 2) ** 2 / fluid.viscosity
+    f_high = float(np.max(frequencies))
+    unsteady = fluid.density * 2 * np.pi * f_high * (flag.root_diameter / 2) ** 2 / fluid.viscosity
     if unsteady > UNSTEADY_BOUND:
-        depth = np.sqrt(2 * fluid.viscosity / (fluid.density * 2 * np.pi * frequency))
+        depth = np.sqrt(2 * fluid.viscosity / (fluid.density * 2 * np.pi * f_high))
         warnings.append(ValidityWarning(
-            "unsteady_stokes", f"oscillatory Reynolds number rho0 omega (d/2)^2 / mu = {unsteady:.3g} exceeds "
-            f"{UNSTEADY_BOUND}: the viscous penetration depth ({depth * 1e6:.3g} um) is smaller than the "
-            "flagellum radius, so RFT's quasi-steady drag is not exact at this frequency"))
+            "unsteady_stokes", f"oscillatory Reynolds number rho0 omega (d/2)^2 / mu = {unsteady:.3g} at "
+            f"{f_high:.4g} Hz exceeds {UNSTEADY_BOUND}: the viscous penetration depth ({depth * 1e6:.3g} um) is "
+            "smaller than the flagellum radius, so RFT's quasi-steady drag is not exact at this frequency"))
     motion = case.actuation.head_motion
     if isinstance(motion, HeadCoefficients) and motion.preset is not None:
-        p = problem.drive.heave / motion.K_u if motion.K_u else None
-        f_low, f_high = PRESET_FREQUENCY_RANGE
-        if not f_low <= frequency <= f_high or (p is not None and not PRESET_PRESSURE_RANGE[0] <= p <= PRESET_PRESSURE_RANGE[1]):
+        p = acoustic_pressure(case.actuation, case.fluid)
+        f_low_fit, f_high_fit = PRESET_FREQUENCY_RANGE
+        outside_f = np.min(frequencies) < f_low_fit or f_high > f_high_fit
+        if outside_f or not PRESET_PRESSURE_RANGE[0] <= p <= PRESET_PRESSURE_RANGE[1]:
             warnings.append(ValidityWarning(
                 "head_coefficients", f"Table 3-1 coefficients ({motion.preset}) were fitted for p = 60-300 kPa "
-                f"and f = 0.75-3.75 MHz; this case uses f = {frequency:.4g} Hz"))
+                f"and f = 0.75-3.75 MHz; this case has p = {p:.4g} Pa, f = {np.min(frequencies):.4g}-{f_high:.4g} Hz"))
     return warnings
 
 
@@ -538,7 +537,7 @@ def _solve_point(case: Beam1DCase, progress: Callable[[str], None]) -> PointResu
         transient_summary, transient_table = integrate(problem, basis, case.numerics.transient, summary, progress)
         summary["transient"] = transient_summary
         tables["transient"] = transient_table
-    warnings = _validity(case, problem, summary, f_best) + _convergence_warnings(case, summary["convergence"])
+    warnings = _validity(case, problem, frequencies, values) + _convergence_warnings(case, summary["convergence"])
     return PointResult(summary=summary, tables=tables, warnings=warnings)
 
 

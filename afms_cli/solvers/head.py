@@ -10,8 +10,8 @@ import numpy as np
 
 from afms_cli.cases.models import HeadCase
 from afms_cli.cases.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
-from afms_cli.physics.acoustics import head_amplitudes, particle_displacement_amplitude, pressure_from_intensity
-from afms_cli.solvers.base import PointResult, ValidityWarning
+from afms_cli.physics.acoustics import head_amplitudes, particle_displacement_amplitude
+from afms_cli.solvers.base import PointResult, ValidityWarning, acoustic_pressure
 
 #: The head is a particle of the acoustic field while its radius is below this fraction of the wavelength.
 PARTICLE_BOUND = 0.1
@@ -32,8 +32,7 @@ def solve_point(case: HeadCase, progress=lambda message: None) -> PointResult:
         frequency = spacing(act.band.start, act.band.stop, act.band.points)
     else:
         frequency = np.array([act.frequency])
-    pressure = act.pressure if act.pressure is not None else float(
-        pressure_from_intensity(act.intensity, fluid.density, fluid.sound_speed))  # Eq 3.1
+    pressure = acoustic_pressure(act, fluid)  # Eq 3.1 if the intensity is given
     y0a, theta0a = head_amplitudes(motion.K_u, motion.K_theta, pressure, frequency)  # Eq 3.2
     particle = particle_displacement_amplitude(pressure, frequency, fluid.density, fluid.sound_speed)  # Eq 3.3
     particle_coefficient = 1.0 / (2 * np.pi * fluid.density * fluid.sound_speed)  # K_u of a fluid particle
