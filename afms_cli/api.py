@@ -30,3 +30,17 @@ def beam1d(case: str | Path | dict, *, runs_root: str | Path = "runs", force: bo
            progress: Callable[[str], None] | None = None) -> RunResult:
     """The 1D beam swimmer of Chapter 3: velocity, motility, resonances, profile, transient."""
     return run("beam1d", case, runs_root=runs_root, force=force, progress=progress)
+
+
+def sweep(sweep_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
+          backend: str = "loky", scheduler: str | None = None,
+          progress: Callable[[str], None] | None = None) -> RunResult:
+    """A sweep or an optimisation over any built solver; resumes an interrupted one (see afms_cli.sweep).
+
+    run.result holds 'points', 'points_computed', 'points_cached', 'points_failed', 'table' (the Parquet
+    file, a row per point) and, for an optimisation, 'optimum'; run.table('sweep') reads the table.
+    """
+    from afms_cli.sweep import Execution, run_sweep
+
+    return run_sweep(sweep_file, runs_root=runs_root, force=force,
+                     execution=Execution(jobs=jobs, backend=backend, scheduler=scheduler), progress=progress)

@@ -1,6 +1,7 @@
 """The `afms` command line: parses arguments, calls afms_cli.runs.run, turns exceptions into exit codes.
 
-Exit codes: 0 done (warnings allowed); 1 a solver failed; 2 bad input or a command not built yet;
+Exit codes: 0 done (warnings allowed); 1 a solver failed; 2 bad input or a command not built yet; 3 a sweep
+finished but some of its points failed;
 130 interrupted. With --json, stdout carries one JSON object and nothing else; messages go to stderr.
 """
 
@@ -14,7 +15,7 @@ from pathlib import Path
 
 import typer
 
-from afms_cli.errors import EXIT_BAD_INPUT, EXIT_OK, EXIT_SOLVER_FAILED
+from afms_cli.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_POINTS_FAILED, EXIT_SOLVER_FAILED
 from afms_cli.registry import SOLVERS
 
 #: Headline keys printed (in this order) by the human-readable output, when present.
@@ -35,13 +36,18 @@ def _stderr(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
-def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path) -> int:
+def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execution: dict | None = None) -> int:
     from afms_cli.errors import CaseError, NotBuiltError, SolverError
     from afms_cli.runs import run
 
     started = time.perf_counter()
     try:
-        result = run(command, case, runs_root=runs, force=force, progress=_stderr)
+        if execution is not None:
+            from afms_cli.sweep import Execution, run_sweep
+
+            result = run_sweep(case, runs_root=runs, force=force, execution=Execution(**execution), progress=_stderr)
+        else:
+            result = run(command, case, runs_root=runs, force=force, progress=_stderr)
     except CaseError as error:
         for line in error.lines():
             _stderr(f"error: {line}")
@@ -53,8 +59,11 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path) -> in
         _stderr(f"error: {error}")
         return EXIT_SOLVER_FAILED
     except KeyboardInterrupt:
-        _stderr("interrupted; nothing was written")
-        return 130
+        if execution is not None:
+            _stderr("interrupted; the finished chunks are stored: run the same command again to resume")
+        else:
+            _stderr("interrupted; nothing was written")
+        return EXIT_INTERRUPTED
     except Exception as error:  # noqa: BLE001 - last line of defence: a message, not a traceback
         if os.environ.get("AFMS_DEBUG"):
             raise
@@ -63,9 +72,14 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path) -> in
         return EXIT_SOLVER_FAILED
     for warning in result.warnings:
         _stderr(f"warning: [{warning['bound']}] {warning['message']}")
+    failed = result.result.get("points_failed") or 0
+    code = EXIT_POINTS_FAILED if failed else EXIT_OK
+    if failed:
+        _stderr(f"error: {failed} of {result.result['points']} points failed; their errors are in the table "
+                f"(column 'error'), the first: {result.result['failed'][0]['error']}")
     if as_json:
         print(json.dumps(result.payload(), allow_nan=False))
-        return EXIT_OK
+        return code
     elapsed = time.perf_counter() - started
     how = "answered from the run store" if result.cached else f"computed in {elapsed:.2f} s"
     print(f"afms {command}: {how}: {result.run_dir}")
@@ -75,9 +89,25 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path) -> in
         print("  " + ", ".join(shown))
     if result.result.get("peaks"):
         print(f"  {len(result.result['peaks'])} peaks located (see peaks.parquet)")
+    if command == "sweep":
+        _print_sweep(result.result)
     if result.summary.get("plots"):
         print(f"  plots: {', '.join(result.summary['plots'])}")
-    return EXIT_OK
+    return code
+
+
+def _print_sweep(result: dict) -> None:
+    print(f"  {result['points']} points ({result['points_computed']} computed now, {result['points_cached']} stored), "
+          f"{result['points_failed']} failed; table: {result['table']}")
+    best = result.get("best")
+    if best:
+        print(f"  best point by {best['ranked_by']}: " + ", ".join(
+            f"{key} = {value:.6g}" for key, value in best.items() if isinstance(value, float)))
+    optimum = result.get("optimum")
+    if optimum:
+        print(f"  optimum: {optimum['objective']} = {optimum['value']:.6g} after {optimum['evaluations']} evaluations, "
+              f"{optimum['generations']} generations ({optimum['message']})")
+        print("  at " + ", ".join(f"{path} = {value:.6g}" for path, value in optimum["parameters"].items()))
 
 
 def _register_built(name: str) -> None:
@@ -90,6 +120,24 @@ def _register_built(name: str) -> None:
         runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
     ) -> None:
         raise typer.Exit(_run(name, case, as_json, force, runs))
+
+    app.command(name, help=entry.summary)(command)
+
+
+def _register_sweep(name: str) -> None:
+    entry = SOLVERS[name]
+
+    def command(
+        sweep_file: Path = typer.Argument(..., help="Sweep file (YAML).", show_default=False),
+        as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout, nothing else."),
+        force: bool = typer.Option(False, "--force", help="Recompute every point, even if stored."),
+        runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
+        jobs: int = typer.Option(2, "--jobs", "-j", help="Worker processes (loky backend)."),
+        backend: str = typer.Option("loky", "--backend", help="loky (this machine) or dask (a Dask cluster)."),
+        scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address, with --backend dask."),
+    ) -> None:
+        execution = {"jobs": jobs, "backend": backend, "scheduler": scheduler}
+        raise typer.Exit(_run(name, sweep_file, as_json, force, runs, execution))
 
     app.command(name, help=entry.summary)(command)
 
@@ -109,7 +157,10 @@ def build_app() -> typer.Typer:
     """Register every command of the registry on the app (idempotent)."""
     if not app.registered_commands:
         for name, entry in SOLVERS.items():
-            (_register_built if entry.built else _register_pending)(name)
+            if entry.runner is not None:
+                _register_sweep(name)
+            else:
+                (_register_built if entry.built else _register_pending)(name)
     return app
 
 

@@ -6,6 +6,10 @@ from __future__ import annotations
 EXIT_OK = 0
 EXIT_SOLVER_FAILED = 1
 EXIT_BAD_INPUT = 2
+#: A sweep finished but some of its points failed (their errors are in its table).
+EXIT_POINTS_FAILED = 3
+#: Interrupted (Ctrl-C); a sweep keeps its finished chunks and resumes.
+EXIT_INTERRUPTED = 130
 
 
 class AfmsError(Exception):

@@ -32,6 +32,12 @@ class SolverEntry:
         Detail tables kept only for the best point of a scan (all series keep theirs).
     issue : int or None
         The issue that builds it, for commands not built yet.
+    plan_block, solve_block : str or None
+        'module:function' pair evaluating many points of one base case at once (used by sweeps):
+        plan_block(base_case, probe_columns) -> plan or None (None: this sweep goes point by point);
+        solve_block(plan, columns) -> (results, errors, warnings).
+    runner : str or None
+        'module:function' running the whole command itself (sweep), instead of runs.run.
     """
 
     name: str
@@ -42,10 +48,13 @@ class SolverEntry:
     ignored_sections: tuple[str, ...] = ()
     best_point_tables: tuple[str, ...] = ()
     issue: int | None = None
+    plan_block: str | None = None
+    solve_block: str | None = None
+    runner: str | None = None
 
     @property
     def built(self) -> bool:
-        return self.solve_point is not None
+        return self.solve_point is not None or self.runner is not None
 
     def load(self, attribute: str):
         """Import and return the object named by one of the 'module:name' attributes."""
@@ -62,9 +71,11 @@ SOLVERS: dict[str, SolverEntry] = {
                     ignored_sections=("flagellum", "material", "drag", "numerics", "outputs", "groups")),
         SolverEntry("beam1d", "1D beam swimmer: velocity, motility, resonances, profile (Chapter 3, App. A).",
                     case_model="afms_cli.cases.models:Beam1DCase", solve_point="afms_cli.solvers.beam1d:solve_point",
-                    plot="afms_cli.plots.beam1d:plot_run", best_point_tables=("profile", "transient")),
+                    plot="afms_cli.plots.beam1d:plot_run", best_point_tables=("profile", "transient"),
+                    plan_block="afms_cli.solvers.beam1d_block:plan_block",
+                    solve_block="afms_cli.solvers.beam1d_block:solve_block"),
         SolverEntry("sweep", "Parameter sweeps, maps and design optimisation over any solver (Chapter 3 maps).",
-                    issue=3),
+                    runner="afms_cli.sweep:run_sweep", plot="afms_cli.plots.sweep:plot_run"),
         SolverEntry("bar2d", "2D bar-joint swimmer with corrected RFT (Chapter 4.3-4.5).", issue=4),
         SolverEntry("fitk", "Calibrate the CRFT factor K against FSI results (Chapter 4.6-4.7).", issue=5),
         SolverEntry("steer", "Acoustic and magneto-acoustic steering, closed-loop navigation (Sec 4.8).", issue=6),

@@ -108,6 +108,8 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         raise NotBuiltError(f"unknown command {command!r}")
     if not entry.built:
         raise NotBuiltError(f"afms {command} is not built yet (issue #{entry.issue})")
+    if entry.runner is not None:  # a command that runs itself (sweep)
+        return entry.load("runner")(case, runs_root=runs_root, force=force, progress=progress)
     from afms_cli.cases.load import load_case
 
     loaded = load_case(case, entry.load("case_model"), entry.ignored_sections)

@@ -92,6 +92,23 @@ def write_table(path: Path, columns: dict[str, Any], metadata: dict[str, str]) -
         raise
 
 
+def write_arrow_table(path: Path, table, metadata: dict[str, str]) -> None:
+    """Write a pyarrow Table as Parquet, atomically, with `metadata` added to its schema."""
+    import pyarrow.parquet as pq
+
+    table = table.replace_schema_metadata({**(table.schema.metadata or {}), **metadata})
+    path = Path(path)
+    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    os.close(handle)
+    try:
+        pq.write_table(table, temporary)
+        os.chmod(temporary, FILE_MODE)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
 def read_table(path: Path):
     """A Parquet table of a run folder as a pandas DataFrame."""
     import pyarrow.parquet as pq

@@ -1,0 +1,685 @@
+"""Running a sweep file: points in chunks, in parallel, stored as they finish, resumed after a stop.
+
+A sweep (afms_cli.cases.sweep) is a base case of a built command and either axes (grid or zip) or an
+optimisation. Its run folder is `runs/sweep/<key>/` with the key of the normalised sweep (as for every
+run). While it runs, finished chunks are written one Parquet file each, atomically, to
+`runs/sweep/.partial-<key>/`; a sweep stopped at any moment (Ctrl-C, a killed process) starts again
+from the chunks there, and the finished table is the same as an uninterrupted run's. A file lock
+(`.locks/<key>`, flock, released by the system when a process dies) lets one process run a given sweep
+at a time; a second one waits and then answers from the run store.
+
+Points are solved by the base command's solver: all of a chunk at once through the registry's
+`solve_block` when the solver has one and accepts the sweep (beam1d's uniform closed form), else one
+case at a time through its `solve_point`. Chunks go to joblib (loky processes, `jobs` workers) or to
+a Dask cluster through joblib's dask backend. A point that fails is kept in the table with its error
+message and null results; it never stops the sweep.
+
+An optimisation runs scipy's differential_evolution (seeded, updating='deferred'): each generation's
+population is one chunk, evaluated in parallel like sweep points; a resumed optimisation replays the
+same seeded sequence and takes the stored evaluations instead of recomputing them.
+"""
+
+from __future__ import annotations
+
+import copy
+import datetime as _dt
+import json
+import math
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from afms_cli import MODEL_VERSION, __version__
+from afms_cli.errors import AfmsError, CaseError, NotBuiltError, SolverError
+from afms_cli.provenance import code_digest
+from afms_cli.registry import SOLVERS
+from afms_cli.runs import RunResult
+from afms_cli.store import (
+    SCHEMA_VERSION,
+    SUMMARY_FILE,
+    RunStore,
+    atomic_write_text,
+    case_key,
+    run_metadata,
+    write_arrow_table,
+    write_table,
+)
+
+#: Name of the sweep's table in its run folder.
+TABLE_FILE = "sweep.parquet"
+#: Points per chunk when the solver takes blocks, and the most per chunk one case at a time.
+BLOCK_CHUNK = 8192
+POINT_CHUNK_MAX = 64
+#: Chunks a point-by-point sweep is cut into at least (so a stop loses little and the bar moves).
+POINT_CHUNKS_MIN = 256
+#: Probe points the block planner sees (seeded sample; plus the corners of the axes).
+PROBE_POINTS = 2048
+PROBE_SEED = 20261214
+#: Failed points named in the summary (all are in the table).
+FAILED_SHOWN = 20
+#: Headline results ranked to name the best point, in turn.
+RANKING_KEYS = ("v_max_um_s", "v_um_s", "V_cs")
+BACKENDS = ("loky", "dask")
+
+
+@dataclass(frozen=True)
+class Execution:
+    """How chunks are executed (none of this changes a result, so none of it is in the key).
+
+    Attributes
+    ----------
+    jobs : int
+        Workers (processes for loky; ignored by dask, whose cluster decides).
+    backend : {'loky', 'dask'}
+    scheduler : str or None
+        Address of the Dask scheduler ('tcp://host:8786'), for backend 'dask'.
+    """
+
+    jobs: int = 2
+    backend: str = "loky"
+    scheduler: str | None = None
+
+
+def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
+              execution: Execution = Execution(), progress: Callable[[str], None] | None = None) -> RunResult:
+    """Run a sweep file, resume it, or answer it from the run store.
+
+    Parameters
+    ----------
+    source : path or dict
+        The sweep file (or its mapping).
+    runs_root : path
+    force : bool
+        Recompute every point (stored chunks are discarded).
+    execution : Execution
+    progress : callable, optional
+        Receives messages; a progress bar goes to stderr when progress is given.
+
+    Returns
+    -------
+    RunResult
+        Its result carries 'points', 'points_computed', 'points_cached', 'points_failed', 'table'
+        and, for an optimisation, 'optimum'.
+
+    Raises
+    ------
+    CaseError
+        Bad sweep file (nothing is written).
+    SolverError
+        The sweep could not run at all (e.g. no Dask scheduler).
+    """
+    from afms_cli.cases.sweep import load_sweep
+
+    progress = progress or _quiet
+    if execution.backend not in BACKENDS:
+        raise CaseError(f"--backend: must be one of {', '.join(BACKENDS)}, got {execution.backend!r}")
+    if execution.jobs < 1:
+        raise CaseError(f"--jobs: must be >= 1, got {execution.jobs}")
+    if execution.backend == "dask" and not execution.scheduler:
+        raise CaseError("--backend dask needs --scheduler ADDRESS (the Dask scheduler, e.g. tcp://host:8786)")
+    sweep = load_sweep(source, _case_model, _ignored_sections)
+    key = case_key("sweep", sweep.identity())
+    store = RunStore(runs_root)
+    existing = store.find("sweep", key)
+    if existing is not None and not force:
+        return _answer(store, existing, key, computed=0)
+    (store.root / "sweep" / ".locks").mkdir(parents=True, exist_ok=True)
+    with _exclusive(store.root / "sweep" / ".locks" / key, progress):
+        existing = store.find("sweep", key)
+        if existing is not None and not force:  # another process finished it while we waited
+            return _answer(store, existing, key, computed=0)
+        partial = store.root / "sweep" / f".partial-{key}"
+        if force and partial.exists():
+            import shutil
+
+            shutil.rmtree(partial)
+        partial.mkdir(exist_ok=True)
+        metadata = run_metadata("sweep", key, sweep.normalised())
+        with _executor(execution) as executor:
+            if sweep.optimisation is not None:
+                from afms_cli.optimise import optimise
+
+                outcome = optimise(sweep, partial, metadata, executor, progress)
+            else:
+                outcome = _run_points(sweep, partial, metadata, executor, progress)
+        final = _finish(sweep, key, store, partial, metadata, outcome, source, force, progress)
+    return _answer(store, final, key, computed=outcome.computed)
+
+
+# ---------------------------------------------------------------------------------------------- points
+
+
+@dataclass
+class Outcome:
+    """A sweep's finished points, before they are written as its run folder."""
+
+    table: Any  # pyarrow.Table, sorted by point
+    computed: int
+    cached: int
+    route: dict
+    messages: dict
+    extra: dict
+
+
+def _run_points(sweep, partial: Path, metadata: dict, executor, progress) -> Outcome:
+    import pyarrow.parquet as pq
+
+    n = sweep.n_points
+    entry = SOLVERS[sweep.command]
+    plan = _block_plan(entry, sweep, progress)
+    size = _chunk_size(sweep, plan is not None)
+    chunks = [(index, start, min(n, start + size)) for index, start in enumerate(range(0, n, size))]
+    done = {index for index, _, _ in chunks if (partial / _chunk_name(index)).is_file()}
+    cached = sum(stop - start for index, start, stop in chunks if index in done)
+    todo = [chunk for chunk in chunks if chunk[0] not in done]
+    if cached:
+        progress(f"resuming: {cached} of {n} points are stored, {n - cached} to go")
+    tasks = []
+    for index, start, stop in todo:
+        columns = _axis_columns(sweep, start, stop)
+        if plan is not None:
+            tasks.append((index, start, stop, columns, (_block_task, (sweep.command, plan, columns))))
+        else:
+            overrides = _overrides(sweep, columns, stop - start)
+            tasks.append((index, start, stop, columns, (_point_task, (sweep.command, sweep.base_raw, overrides))))
+    bar = _bar(n, cached, progress)
+    try:
+        for (index, start, stop, columns), rows in executor.map(tasks):
+            if isinstance(rows, BlockFailure):  # isolate the failing points: this chunk one case at a time
+                progress(f"block route failed on points {start}-{stop - 1} ({rows.message}); solving them one at a time")
+                rows = _point_task(sweep.command, sweep.base_raw, _overrides(sweep, columns, stop - start))
+            table = _chunk_table(sweep, start, stop, columns, rows)
+            write_arrow_table(partial / _chunk_name(index), table, metadata)
+            bar.update(stop - start)
+    finally:
+        bar.close()
+    tables = []
+    for index, _, _ in chunks:
+        tables.append(pq.read_table(partial / _chunk_name(index)))
+    table = _concat(tables)
+    messages = _messages_from(table, partial)
+    route = plan.describe() if plan is not None else {"route": f"{sweep.command} solve_point, one case at a time"}
+    return Outcome(table, n - cached, cached, route, messages, {})
+
+
+def _chunk_name(index: int) -> str:
+    return f"chunk-{index:07d}.parquet"
+
+
+def _chunk_size(sweep, block: bool) -> int:
+    if sweep.chunk_points != "auto":
+        return int(sweep.chunk_points)
+    if block:
+        return BLOCK_CHUNK
+    return max(1, min(POINT_CHUNK_MAX, sweep.n_points // POINT_CHUNKS_MIN))
+
+
+def _point_indices(sweep, start: int, stop: int):
+    """Per axis, the index of each point's value (C order: the last axis varies fastest)."""
+    import numpy as np
+
+    flat = np.arange(start, stop)
+    if sweep.combine == "zip":
+        return [flat for _ in sweep.axes]
+    return list(np.unravel_index(flat, sweep.shape))
+
+
+def _axis_columns(sweep, start: int, stop: int) -> dict[str, Any]:
+    """The swept values of points start..stop-1, one array (or list of names) per axis."""
+    import numpy as np
+
+    columns = {}
+    for axis, index in zip(sweep.axes, _point_indices(sweep, start, stop)):
+        if all(isinstance(value, int) and not isinstance(value, bool) for value in axis.values):
+            columns[axis.parameter] = np.asarray(axis.values, dtype=np.int64)[index]
+        elif all(isinstance(value, (int, float)) for value in axis.values):
+            columns[axis.parameter] = np.asarray(axis.values, dtype=float)[index]
+        else:
+            columns[axis.parameter] = [axis.values[i] for i in index]
+    return columns
+
+
+def _overrides(sweep, columns: dict, m: int) -> list[dict]:
+    axes = {axis.parameter: axis for axis in sweep.axes}
+    out = []
+    for i in range(m):
+        out.append({path: axes[path].override(_plain(values[i])) for path, values in columns.items()})
+    return out
+
+
+def _plain(value):
+    if hasattr(value, "item"):
+        return value.item()
+    return value
+
+
+def _block_plan(entry, sweep, progress):
+    """The solver's block plan for this sweep, or None (then points go one at a time)."""
+    if not getattr(entry, "solve_block", None) or sweep.route == "point":
+        return None
+    import numpy as np
+
+    n = sweep.n_points
+    rng = np.random.default_rng(PROBE_SEED)
+    sample = np.sort(rng.choice(n, size=min(n, PROBE_POINTS), replace=False))
+    if sweep.combine == "zip":
+        corners = np.array(sorted({0, n - 1}))
+    else:
+        import itertools
+
+        ends = [sorted({0, size - 1}) for size in sweep.shape]
+        corners = np.array([np.ravel_multi_index(index, sweep.shape) for index in itertools.product(*ends)])
+    probe_index = np.union1d(sample, corners)
+    probe = {}
+    for axis, index in zip(sweep.axes, _indices_of(sweep, probe_index)):
+        if not all(isinstance(value, (int, float)) for value in axis.values):
+            return None
+        probe[axis.parameter] = np.asarray(axis.values, dtype=float)[index]
+    plan = entry.load("plan_block")(sweep.base, probe)
+    if plan is not None:
+        progress("block route: " + ", ".join(f"{k} = {v:.3g}" if isinstance(v, float) else f"{k} = {v}"
+                                             for k, v in plan.describe().items()))
+    return plan
+
+
+def _indices_of(sweep, flat):
+    import numpy as np
+
+    if sweep.combine == "zip":
+        return [flat for _ in sweep.axes]
+    return list(np.unravel_index(flat, sweep.shape))
+
+
+def _chunk_table(sweep, start: int, stop: int, columns: dict, rows):
+    """A chunk as a pyarrow Table: point, the swept values, the results, error, warnings."""
+    import numpy as np
+    import pyarrow as pa
+
+    m = stop - start
+    arrays: dict[str, Any] = {"point": pa.array(np.arange(start, stop, dtype=np.int64))}
+    for path, values in columns.items():
+        arrays[path] = pa.array(values)
+    if isinstance(rows, tuple):  # block: (results, errors, warnings)
+        results, errors, warnings = rows
+        failed = np.array([error is not None for error in errors])
+        for name, values in results.items():
+            if name in arrays:
+                continue
+            values = np.asarray(values)
+            mask = failed | (~np.isfinite(values) if values.dtype.kind == "f" else False)
+            arrays[name] = pa.array(values, mask=mask if np.any(mask) else None)
+        arrays["error"] = pa.array(errors, type=pa.string())
+        arrays["warnings"] = pa.array(warnings["rows"], type=pa.string())
+        messages = warnings["messages"]
+    else:  # one row dict per point
+        names: list[str] = []
+        for row in rows:
+            names.extend(name for name in row if name not in names and name not in ("error", "warnings", "warning_messages"))
+        for name in names:
+            if name in arrays:
+                continue
+            arrays[name] = _arrow_column([row.get(name) for row in rows])
+        arrays["error"] = pa.array([row.get("error") for row in rows], type=pa.string())
+        arrays["warnings"] = pa.array([row.get("warnings") for row in rows], type=pa.string())
+        messages = {}
+        for row in rows:
+            for bound, message in (row.get("warning_messages") or {}).items():
+                messages.setdefault(bound, message)
+    table = pa.table(arrays)
+    assert table.num_rows == m
+    return table.replace_schema_metadata({"afms.warning_messages": json.dumps(messages)})
+
+
+def _arrow_column(values: list):
+    """A column of scalars (None -> null; NaN or infinity -> null)."""
+    import pyarrow as pa
+
+    cleaned = [None if isinstance(v, float) and not math.isfinite(v) else v for v in values]
+    kinds = {type(v) for v in cleaned if v is not None}
+    if kinds <= {int, float} and float in kinds:
+        cleaned = [None if v is None else float(v) for v in cleaned]
+    if len(kinds) > 1 and not kinds <= {int, float}:
+        cleaned = [None if v is None else str(v) for v in cleaned]
+    return pa.array(cleaned)
+
+
+def _concat(tables):
+    import pyarrow as pa
+
+    table = pa.concat_tables([t.replace_schema_metadata(None) for t in tables], promote_options="permissive")
+    return table.sort_by("point")
+
+
+def _messages_from(table, partial: Path) -> dict:
+    import pyarrow.parquet as pq
+
+    messages: dict[str, str] = {}
+    for path in sorted(partial.glob("*.parquet")):
+        raw = (pq.read_schema(path).metadata or {}).get(b"afms.warning_messages")
+        if raw:
+            for bound, message in json.loads(raw).items():
+                messages.setdefault(bound, message)
+    return messages
+
+
+# ------------------------------------------------------------------------------------ worker tasks
+
+
+@dataclass(frozen=True)
+class BlockFailure:
+    """A block evaluation that raised (the parent then solves the chunk one case at a time)."""
+
+    message: str
+
+
+def _block_task(command: str, plan, columns: dict):
+    """Worker: a chunk through the solver's block route (a BlockFailure if it raises)."""
+    entry = SOLVERS[command]
+    try:
+        return entry.load("solve_block")(plan, columns)
+    except Exception as error:  # noqa: BLE001 - reported, and the chunk is redone point by point
+        return BlockFailure(f"{type(error).__name__}: {error}")
+
+
+def _point_task(command: str, base_raw: dict, overrides: list[dict]) -> list[dict]:
+    """Worker: each point of a chunk through the solver's solve_point; failures become error rows."""
+    from pydantic import ValidationError
+
+    from afms_cli.cases.load import _set_path, format_validation_error
+
+    entry = SOLVERS[command]
+    model_cls = entry.load("case_model")
+    solve_point = entry.load("solve_point")
+    rows = []
+    for point in overrides:
+        raw = copy.deepcopy(base_raw)
+        for path, value in point.items():
+            _set_path(raw, path, value)
+        try:
+            case = model_cls.model_validate(raw)
+        except ValidationError as error:
+            rows.append({"error": "invalid case: " + "; ".join(format_validation_error(error, model_cls=model_cls))})
+            continue
+        try:
+            result = solve_point(case)
+        except AfmsError as error:
+            rows.append({"error": str(error)})
+            continue
+        except Exception as error:  # noqa: BLE001 - a failed point is recorded, the sweep goes on
+            rows.append({"error": f"{command} failed: {type(error).__name__}: {error}"})
+            continue
+        row = _flatten(result.summary)
+        bad = [name for name, value in row.items() if isinstance(value, float) and not math.isfinite(value)]
+        if bad:
+            rows.append({"error": f"{command} produced non-finite {', '.join(bad)}"})
+            continue
+        row["warnings"] = ",".join(w.bound for w in result.warnings) or None
+        row["warning_messages"] = {w.bound: w.message for w in result.warnings}
+        rows.append(row)
+    return rows
+
+
+def _flatten(summary: dict) -> dict:
+    """Scalar items of a point's summary, nested dicts of scalars as 'outer.inner'."""
+    out = {}
+    for key, value in summary.items():
+        if isinstance(value, dict):
+            for inner, item in value.items():
+                if isinstance(item, (int, float, str, bool)) or item is None:
+                    out[f"{key}.{inner}"] = item
+        elif isinstance(value, (int, float, str, bool)) or value is None:
+            out[key] = value
+    return out
+
+
+# ------------------------------------------------------------------------------------------ executors
+
+
+class _Executor:
+    """Maps tasks over joblib (loky or dask); yields (task head, result) as chunks finish."""
+
+    def __init__(self, execution: Execution):
+        self.execution = execution
+        self.client = None
+
+    def map(self, tasks):
+        from joblib import Parallel, delayed
+
+        if not tasks:
+            return
+        heads = [task[:4] for task in tasks]
+        calls = [delayed(_call_indexed)(i, fn, args) for i, (*_, (fn, args)) in enumerate(tasks)]
+        if self.execution.backend == "dask":
+            from joblib import parallel_config
+
+            with parallel_config(backend="dask"):
+                for i, result in Parallel(n_jobs=-1, return_as="generator_unordered")(calls):
+                    yield heads[i], result
+            return
+        jobs = min(self.execution.jobs, len(tasks))
+        if jobs == 1:
+            for i, (*_, (fn, args)) in enumerate(tasks):
+                yield heads[i], fn(*args)
+            return
+        for i, result in Parallel(n_jobs=jobs, backend="loky", return_as="generator_unordered")(calls):
+            yield heads[i], result
+
+    def map_list(self, fn, argument_lists: list) -> list:
+        """Run fn(*args) for each args, in parallel; results in order."""
+        tasks = [(i, 0, 0, None, (fn, args)) for i, args in enumerate(argument_lists)]
+        out = [None] * len(tasks)
+        for head, result in self.map(tasks):
+            out[head[0]] = result
+        return out
+
+
+def _call_indexed(i: int, fn, args):
+    return i, fn(*args)
+
+
+class _executor:
+    """Context manager: an _Executor, with a Dask client connected for backend 'dask'."""
+
+    def __init__(self, execution: Execution):
+        self.executor = _Executor(execution)
+
+    def __enter__(self) -> _Executor:
+        execution = self.executor.execution
+        if execution.backend == "dask":
+            try:
+                from dask.distributed import Client
+            except ImportError:
+                raise CaseError("--backend dask needs the optional dask extra: pip install 'afms-cli[dask]'") from None
+            try:
+                self.executor.client = Client(execution.scheduler, timeout="10s")
+            except Exception as error:  # noqa: BLE001 - connection failures come in many types
+                raise SolverError(f"cannot connect to the Dask scheduler at {execution.scheduler}: {error}") from None
+        return self.executor
+
+    def __exit__(self, *exc) -> None:
+        if self.executor.client is not None:
+            self.executor.client.close()
+
+
+# ------------------------------------------------------------------------------------------ finishing
+
+
+def _finish(sweep, key: str, store: RunStore, partial: Path, metadata: dict, outcome: Outcome, source,
+            force: bool, progress) -> Path:
+    """Write the run folder (table, summary, plots) from the finished points; remove the partial folder."""
+    import shutil
+
+    from afms_cli.sweep_report import reductions
+
+    table = outcome.table
+    result = _result(sweep, table, outcome)
+    result["reports"] = reductions(sweep, table.to_pandas())
+    _check_finite(result)
+    summary = {
+        "command": "sweep",
+        "case_hash": key,
+        "afms_version": __version__,
+        "model_version": MODEL_VERSION,
+        "code_digest": code_digest(),
+        "schema_version": SCHEMA_VERSION,
+        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "source": None if isinstance(source, dict) else str(source),
+        "warnings": _warnings(table, outcome.messages),
+        "tables": sorted([TABLE_FILE.removesuffix(".parquet"), *outcome.extra.get("tables", {}).keys()]),
+        "result": result,
+    }
+    units = {axis.parameter: axis.unit for axis in sweep.axes} | {p.parameter: p.unit for p in sweep.parameters}
+    table_metadata = {**metadata, "afms.units": json.dumps(units)}
+    with store.staging("sweep", key) as staged:
+        import yaml
+
+        atomic_write_text(staged / "case.yaml", yaml.safe_dump(sweep.normalised(), sort_keys=False, allow_unicode=True))
+        write_arrow_table(staged / TABLE_FILE, table, table_metadata)
+        for name, columns in outcome.extra.get("tables", {}).items():
+            write_table(staged / f"{name}.parquet", columns, table_metadata)
+        for name, text in outcome.extra.get("files", {}).items():
+            atomic_write_text(staged / name, text)
+        summary["plots"] = _plot(staged, summary, progress)
+        atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
+        final = store.commit(staged, "sweep", key, replace=force)
+    shutil.rmtree(partial, ignore_errors=True)
+    return final
+
+
+def _result(sweep, table, outcome: Outcome) -> dict:
+    import pyarrow.compute as pc
+
+    n = table.num_rows
+    errors = table.column("error")
+    failed_mask = pc.is_valid(errors)
+    n_failed = int(pc.sum(failed_mask).as_py() or 0)
+    result: dict[str, Any] = {
+        "points": n,
+        "points_failed": n_failed,
+        "route": outcome.route,
+        "axes": [{"parameter": axis.parameter, "unit": axis.unit, "values": len(axis.values),
+                  "min": min(axis.values) if not isinstance(axis.values[0], str) else None,
+                  "max": max(axis.values) if not isinstance(axis.values[0], str) else None} for axis in sweep.axes],
+        "combine": sweep.combine if sweep.axes else None,
+    }
+    if n_failed:
+        failed = table.filter(failed_mask).slice(0, FAILED_SHOWN).to_pylist()
+        names = [axis.parameter for axis in sweep.axes] + [p.parameter for p in sweep.parameters]
+        result["failed"] = [{"point": row["point"], **{name: row.get(name) for name in names}, "error": row["error"]}
+                            for row in failed]
+    rank = next((name for name in RANKING_KEYS if name in table.column_names), None)
+    if rank is not None and n_failed < n:
+        import pyarrow.compute as pc
+
+        column = table.column(rank)
+        index = pc.index(column, pc.max(column)).as_py()
+        best = table.slice(index, 1).to_pylist()[0]
+        result["best"] = {"ranked_by": rank, **{k: v for k, v in best.items() if v is not None}}
+    result.update(outcome.extra.get("result", {}))
+    return result
+
+
+def _warnings(table, messages: dict) -> list[dict]:
+    """Validity warnings, once each, with the number of points that raised them."""
+    counts: dict[str, int] = {}
+    for item in table.column("warnings").to_pylist():
+        for bound in (item or "").split(","):
+            if bound:
+                counts[bound] = counts.get(bound, 0) + 1
+    return [{"bound": bound, "message": messages.get(bound, bound), "points": count} for bound, count in counts.items()]
+
+
+def _check_finite(value: Any) -> None:
+    if isinstance(value, float) and not math.isfinite(value):
+        raise SolverError("the sweep's summary holds a non-finite number; nothing was written")
+    if isinstance(value, dict):
+        for item in value.values():
+            _check_finite(item)
+    if isinstance(value, list):
+        for item in value:
+            _check_finite(item)
+
+
+def _plot(folder: Path, summary: dict, progress) -> list[str]:
+    try:
+        from afms_cli.plots.sweep import plot_run
+
+        return plot_run(folder, summary)
+    except Exception as error:  # noqa: BLE001 - plots are secondary to results
+        progress(f"warning: plots could not be drawn ({type(error).__name__}: {error})")
+        return []
+
+
+def _answer(store: RunStore, folder: Path, key: str, computed: int) -> RunResult:
+    summary = store.read_summary(folder)
+    result = dict(summary["result"])
+    result["points_computed"] = computed
+    result["points_cached"] = result["points"] - computed
+    result["table"] = str(folder / TABLE_FILE)
+    summary = {**summary, "result": result}
+    return RunResult("sweep", folder, computed == 0, key, summary)
+
+
+# --------------------------------------------------------------------------------------------- helpers
+
+
+def _case_model(command: str):
+    entry = SOLVERS.get(command)
+    if entry is None or command == "sweep":
+        known = ", ".join(name for name, e in SOLVERS.items() if e.solve_point)
+        raise CaseError(f"command: '{command}' is not a solver a sweep can run (built: {known})")
+    if not entry.built or entry.case_model is None:
+        raise CaseError(f"command: afms {command} is not built yet (issue #{entry.issue})")
+    return entry.load("case_model")
+
+
+def _ignored_sections(command: str) -> tuple[str, ...]:
+    return SOLVERS[command].ignored_sections
+
+
+def _quiet(message: str) -> None:
+    return None
+
+
+class _NoBar:
+    def update(self, n: int) -> None:
+        return None
+
+    def close(self) -> None:
+        return None
+
+
+def _bar(total: int, initial: int, progress):
+    """A tqdm bar on stderr (points done, rate, time left), or nothing when progress is quiet."""
+    if progress is _quiet:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, desc="afms sweep", unit="point", file=sys.stderr, disable=None,
+                leave=False, smoothing=0.1)
+
+
+class _exclusive:
+    """An exclusive flock on `path` for the block's duration (waits for another holder, saying so)."""
+
+    def __init__(self, path: Path, progress):
+        self.path, self.progress, self.handle = path, progress, None
+
+    def __enter__(self):
+        import fcntl
+
+        self.handle = open(self.path, "a")  # noqa: SIM115 - held for the block
+        try:
+            fcntl.flock(self.handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            self.progress("another afms process is running this sweep; waiting for it to finish")
+            fcntl.flock(self.handle, fcntl.LOCK_EX)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        import fcntl
+
+        fcntl.flock(self.handle, fcntl.LOCK_UN)
+        self.handle.close()
