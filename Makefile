@@ -37,6 +37,17 @@ chapter3:
 	$(AFMS) beam1d configs/fig3-31.yaml
 	$(AFMS) beam1d configs/fig3-32.yaml
 	$(AFMS) beam1d configs/fig3-33.yaml
+	$(AFMS) sweep configs/fig3-18.yaml
+	$(AFMS) sweep configs/fig3-19.yaml
+	$(AFMS) sweep configs/fig3-20.yaml
+	$(AFMS) sweep configs/fig3-21.yaml
+	$(AFMS) sweep configs/fig3-22.yaml
+	$(AFMS) sweep configs/fig3-23.yaml
+	$(AFMS) sweep configs/fig3-24.yaml
+	$(AFMS) sweep configs/fig3-25.yaml
+	$(AFMS) sweep configs/fig3-26.yaml
+	$(AFMS) sweep configs/fig3-27.yaml
+	$(AFMS) sweep configs/table3-3-optimize.yaml
 
 # Prints each Chapter 3 number of the thesis beside ours (the table kept in REPRODUCTION.md).
 reproduce3: chapter3

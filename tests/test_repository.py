@@ -26,6 +26,13 @@ def test_every_case_file_is_run_by_a_make_target():
 
 @pytest.mark.parametrize("command, path", make_targets())
 def test_every_case_file_validates(command, path):
+    if command == "sweep":
+        from afms_cli.cases.sweep import load_sweep
+
+        sweep = load_sweep(REPO / path, lambda name: SOLVERS[name].load("case_model"),
+                           lambda name: SOLVERS[name].ignored_sections)
+        assert sweep.n_points or sweep.parameters
+        return
     entry = SOLVERS[command]
     loaded = load_case(REPO / path, entry.load("case_model"), entry.ignored_sections)
     assert loaded.points

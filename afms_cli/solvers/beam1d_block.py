@@ -91,29 +91,35 @@ def plan_block(base_case, probe: dict[str, np.ndarray], rtol: float | None = Non
     def quadrature_for(n: int) -> int:
         return cantilever.quadrature_points_for(n) if numerics.quadrature == "auto" else numerics.quadrature
 
+    # Convergence is judged on the probe points inside the linear beam's validity (slope <= SLOPE_BOUND):
+    # beyond it (undamped exact resonance at small S_p) the slope reaches 1e3 rad, the integrand of
+    # Eq 3.32 has spikes at the nodes of the slope, and no resolution makes those points meaningful.
+    n = min(MAX_AUTO_MODES, max(AUTO_MODES_START, _resonances_below(float(np.max(groups["omega_ns"]))) + 4))
+    if numerics.modes != "auto":
+        n = numerics.modes
+    current, slope = _motility(groups, "modal", n, quadrature_for(n), with_slope=True)
+    valid = slope <= SLOPE_BOUND
+    if not np.any(valid):
+        valid = np.ones_like(valid)
     if numerics.modes == "auto":
-        highest = float(np.max(groups["omega_ns"]))
-        below = int(np.searchsorted(cantilever.clamped_free_roots(MAX_AUTO_MODES) ** 2, highest))
-        n = min(MAX_AUTO_MODES, max(AUTO_MODES_START, below + 4))
-        current = _motility(groups, "modal", n, quadrature_for(n))
         while True:
             n_next = min(MAX_AUTO_MODES, n + max(4, n // 4))
             following = _motility(groups, "modal", n_next, quadrature_for(n_next))
-            change = _change(following, current)
+            change = _change(following[valid], current[valid])
             n, current = n_next, following
             if change <= rtol or n >= MAX_AUTO_MODES:
                 break
     else:
-        n = numerics.modes
-        current = _motility(groups, "modal", n, quadrature_for(n))
         other = n + max(4, n // 4) if n + max(4, n // 4) <= MAX_MODES else n - max(4, n // 4)
-        change = _change(_motility(groups, "modal", other, quadrature_for(other)), current)
+        change = _change(_motility(groups, "modal", other, quadrature_for(other))[valid], current[valid])
     n_quad = quadrature_for(n)
     finer = _motility(groups, "modal", n, int(1.5 * n_quad))
     exact = _motility(groups, "exact", None, CLOSED_FORM_QUADRATURE)
     report = {"modal_rel_change": change, "modes_converged": bool(change <= rtol),
-              "quadrature_rel_change": _change(finer, current), "exact_rel_diff": _change(current, exact),
-              "probe_points": int(groups["Sp"].size)}
+              "quadrature_rel_change": _change(finer[valid], current[valid]),
+              "exact_rel_diff": _change(current[valid], exact[valid]),
+              "probe_points": int(groups["Sp"].size), "probe_points_judged": int(np.sum(valid)),
+              "judged_on": f"probe points with slope amplitude <= {SLOPE_BOUND} rad (linear beam)"}
     return BlockPlan(base, "modal", n, n_quad, report)
 
 
@@ -183,12 +189,18 @@ def _evaluate(groups: dict[str, np.ndarray], method: str, n_modes: int | None, n
     return propulsion.motility(kernel, weights), np.abs(dxi_hat).max(axis=-1)
 
 
-def _motility(groups, method, n_modes, n_quad) -> np.ndarray:
-    out = np.empty(groups["Sp"].size)
+def _motility(groups, method, n_modes, n_quad, with_slope: bool = False):
+    """V_cs at each point (and the slope amplitude, if asked), in inner chunks."""
+    out, slope = np.empty(groups["Sp"].size), np.empty(groups["Sp"].size)
     for start in range(0, out.size, INNER_CHUNK):
         part = {name: value[start : start + INNER_CHUNK] for name, value in groups.items()}
-        out[start : start + INNER_CHUNK] = _evaluate(part, method, n_modes, n_quad)[0]
-    return out
+        out[start : start + INNER_CHUNK], slope[start : start + INNER_CHUNK] = _evaluate(part, method, n_modes, n_quad)
+    return (out, slope) if with_slope else out
+
+
+def _resonances_below(omega_ns: float) -> int:
+    """How many resonances omega_ns = r_n^2 (Eq 3.49) lie below omega_ns."""
+    return int(np.searchsorted(cantilever.clamped_free_roots(MAX_AUTO_MODES) ** 2, omega_ns))
 
 
 def _change(new: np.ndarray, old: np.ndarray) -> float:
