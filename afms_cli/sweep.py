@@ -130,6 +130,7 @@ def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
         existing = store.find("sweep", key)
         if existing is not None and not force:  # another process finished it while we waited
             return _answer(store, existing, key, computed=0)
+        _remove_stale_staging(store.root / "sweep", key)
         partial = store.root / "sweep" / f".partial-{key}"
         if force and partial.exists():
             import shutil
@@ -659,6 +660,14 @@ def _bar(total: int, initial: int, progress):
 
     return tqdm(total=total, initial=initial, desc="afms sweep", unit="point", file=sys.stderr, disable=None,
                 leave=False, smoothing=0.1)
+
+
+def _remove_stale_staging(folder: Path, key: str) -> None:
+    """Staging folders of this key left by a killed process (only the lock holder stages this key)."""
+    import shutil
+
+    for stale in folder.glob(f".staging-{key}-*"):
+        shutil.rmtree(stale, ignore_errors=True)
 
 
 class _exclusive:

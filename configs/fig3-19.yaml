@@ -10,6 +10,6 @@ axes:
   - {parameter: Sp, values: {start: 0, stop: 20, step: 0.05}}
   - {parameter: omega_ns, values: {start: 280, stop: 320, step: 0.02}}
 report:
-  - {kind: contour, x: omega_ns, y: Sp, value: V_cs_1e6, colour: log}
+  - {kind: contour, x: omega_ns, y: Sp, value: V_cs_1e6, colour: log, colour_range: [0.001, 10]}
   - {kind: band, x: omega_ns, lines: Sp, value: V_cs_1e6, threshold: 2, title: "omega_ns band with V_cs >= 2"}
   - {kind: band, x: omega_ns, lines: Sp, value: V_cs_1e6, threshold: 1, title: "satisfactory band, V_cs >= 1"}

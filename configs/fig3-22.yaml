@@ -10,4 +10,4 @@ axes:
   - {parameter: Sp, values: {start: 0, stop: 20, step: 0.05}}
   - {parameter: omega_ns, values: {start: 0, stop: 1400, step: 1}}
 report:
-  - {kind: contour, x: omega_ns, y: Sp, value: V_cs_1e6, colour: log}
+  - {kind: contour, x: omega_ns, y: Sp, value: V_cs_1e6, colour: log, colour_range: [0.001, 10]}

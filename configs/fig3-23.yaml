@@ -10,5 +10,5 @@ axes:
   - {parameter: gamma, values: {start: 1e-4, stop: 0.1, num: 301, spacing: log}}
   - {parameter: omega_ns, values: {start: 0, stop: 1400, step: 1}}
 report:
-  - {kind: contour, x: omega_ns, y: gamma, value: V_cs_1e6, colour: log, log_y: true}
+  - {kind: contour, x: omega_ns, y: gamma, value: V_cs_1e6, colour: log, colour_range: [0.001, 10], log_y: true}
   - {kind: maximum, x: gamma, value: V_cs_1e6, log_x: true}

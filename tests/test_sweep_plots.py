@@ -106,13 +106,13 @@ def test_maximum_with_power_law_fit(tmp_path):
     _assert_pngs(tmp_path, plot_run(tmp_path, summary), ["report-0-maximum.png"])
 
 
-def test_maximum_and_band_without_a_reduction_are_computed_from_the_table(tmp_path):
+def test_maximum_without_a_reduction_draws_nothing_band_draws_its_threshold(tmp_path):
     gamma, sp, omega, columns = _gamma_sweep()
     report = [{"kind": "maximum", "x": "groups.gamma", "fit": "power_law"},
               {"kind": "band", "x": "groups.omega_ns", "lines": "groups.Sp", "threshold": 0.5}]
     _write_sweep(tmp_path, columns, {"groups.gamma": None, "groups.Sp": None, "groups.omega_ns": None}, report)
     summary = _summary([("groups.gamma", None, gamma), ("groups.Sp", None, sp), ("groups.omega_ns", None, omega)])
-    _assert_pngs(tmp_path, plot_run(tmp_path, summary), ["report-0-maximum.png", "report-1-band.png"])
+    _assert_pngs(tmp_path, plot_run(tmp_path, summary), ["report-1-band.png"])
 
 
 def test_band_shades_the_widest_band(tmp_path):

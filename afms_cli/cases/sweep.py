@@ -133,6 +133,8 @@ class Report(Section):
     lines: str | None = None
     value: str = "V_cs_1e6"
     colour: Literal["linear", "log"] = "linear"
+    colour_range: list[float] | None = Field(None, min_length=2, max_length=2,
+                                             title="[low, high] of the colour scale (log: default 6 decades)")
     log_x: bool = False
     log_y: bool = False
     fit: Literal["none", "power_law"] = "none"

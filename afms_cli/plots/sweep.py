@@ -36,6 +36,8 @@ HISTORY_FILE = "history.parquet"
 DEFAULT_COLUMNS = ("v_max_um_s", "v_um_s", "V_cs_1e6")
 #: Most lines drawn in one plot (evenly chosen among the distinct values of `lines`).
 MAX_CURVES = 12
+#: Decades a log colour scale spans below its largest value (unless the report gives colour_range).
+LOG_DECADES = 6
 #: Defaults of a report entry (the normalised case.yaml leaves them out).
 REPORT_DEFAULTS = {"y": None, "lines": None, "value": "V_cs_1e6", "colour": "linear", "log_x": False,
                    "log_y": False, "fit": "none", "threshold": None, "title": None}
@@ -263,14 +265,17 @@ def _contour(folder: Path, name: str, table, units: dict, x: str, y: str, value:
     if log:
         values = _positive(values)
     masked = np.ma.masked_invalid(values)
-    cmap = colormaps["viridis"].with_extremes(bad="white")
+    cmap = colormaps["turbo"].with_extremes(bad="white", under="white")
     fig, ax = figure()
+    low, high = spec.get("colour_range") or (None, None)
     if masked.count() == 0:
         norm = None
-    elif log:
-        norm = LogNorm(vmin=float(masked.min()), vmax=float(masked.max()))
+    elif log:  # at most LOG_DECADES below the largest value unless a range is given; below it: white
+        top = float(masked.max()) if high is None else float(high)
+        norm = LogNorm(vmin=max(float(masked.min()), top * 10.0**-LOG_DECADES) if low is None else float(low), vmax=top)
     else:
-        norm = Normalize(vmin=float(masked.min()), vmax=float(masked.max()))
+        norm = Normalize(vmin=float(masked.min()) if low is None else float(low),
+                         vmax=float(masked.max()) if high is None else float(high))
     if len(xs) >= 2 and len(ys) >= 2:
         mesh = ax.pcolormesh(xs, ys, masked, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
     else:  # a single row or column of points: a scatter keeps them visible
@@ -280,7 +285,7 @@ def _contour(folder: Path, name: str, table, units: dict, x: str, y: str, value:
         if log:
             pv = _positive(pv)
         mesh = ax.scatter(px, py, c=np.ma.masked_invalid(pv), cmap=cmap, norm=norm, s=25)
-    fig.colorbar(mesh, ax=ax, label=value)
+    fig.colorbar(mesh, ax=ax, label=value, extend="min" if log else "neither")
     if x_ticks is not None:
         ax.set_xticks(xs, x_ticks)
     if y_ticks is not None:
@@ -289,7 +294,8 @@ def _contour(folder: Path, name: str, table, units: dict, x: str, y: str, value:
                 bool(spec.get("log_y")) and y_ticks is None and (ys > 0).all())
     ax.set_xlabel(_label(x, x_unit))
     ax.set_ylabel(_label(y, y_unit))
-    _title(ax, spec, f"{value} over {x} and {y}" + ("; white: zero or no value" if log else ""))
+    shown = f"; white: below {norm.vmin:.3g}, zero or no value" if log and norm is not None else ""
+    _title(ax, spec, f"{value} over {x} and {y}{shown}")
     _note(ax, 0, reduced)
     return save(fig, folder, name)
 
@@ -328,10 +334,8 @@ def _draw_curves(ax, curves: list, x: str, lines: str | None, units: dict, log_y
 def _maximum(folder: Path, name: str, table, units: dict, spec: dict, reduction: dict | None) -> str | None:
     """The maxima of the reduction against x, one line per `lines` value, and the power-law fit."""
     x, value, lines = spec["x"], spec["value"], spec.get("lines")
-    if reduction is None or "maxima" not in reduction:
-        if x not in table.columns or not _numeric(table, value) or (lines is not None and lines not in table.columns):
-            return None
-        reduction = _maxima(table, x, value, lines, spec.get("fit", "none"))
+    if reduction is None or "maxima" not in reduction:  # the summary holds every maximum reduction
+        return None
     x, value, lines = reduction.get("x", x), reduction.get("value", value), reduction.get("lines", lines)
     maxima = [row for row in reduction["maxima"] if row.get(x) is not None and row.get(value) is not None]
     if not maxima:
@@ -374,21 +378,6 @@ def _maximum(folder: Path, name: str, table, units: dict, spec: dict, reduction:
     _title(ax, spec, default)
     _note(ax, len(keys), False)
     return save(fig, folder, name)
-
-
-def _maxima(table, x: str, value: str, lines: str | None, fit: str) -> dict:
-    """The maximum reduction computed from the table, for a summary that lacks it (as the summary's)."""
-    keys = [x] if lines is None else [lines, x]
-    grouped = table.groupby(keys, sort=True)[value].max().reset_index().dropna(subset=[value])
-    reduction: dict = {"x": x, "value": value, "lines": lines,
-                       "maxima": [{k: float(v) for k, v in row.items()} for row in grouped.to_dict("records")]}
-    if fit == "power_law":
-        usable = grouped[(grouped[x] > 0) & (grouped[value] > 0)]
-        if usable[x].nunique() >= 2:
-            log_x, log_y = np.log10(usable[x].to_numpy(float)), np.log10(usable[value].to_numpy(float))
-            slope, intercept = np.polyfit(log_x, log_y, 1)
-            reduction["fit"] = {"slope": float(slope), "intercept": float(intercept), "points": len(usable)}
-    return reduction
 
 
 def _band(folder: Path, name: str, table, units: dict, spec: dict, reduction: dict | None) -> str | None:

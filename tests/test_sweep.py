@@ -1,0 +1,388 @@
+"""afms sweep: the block route against the point route and the exact solution, resume after kills,
+concurrent processes, failed points, bad sweep files, the CLI's JSON, optimisation and Dask."""
+
+from __future__ import annotations
+
+import copy
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from afms_cli import api
+from afms_cli.cli import build_app
+from afms_cli.errors import CaseError, SolverError
+from tests.conftest import INITIAL_SWIMMER, REPO, SEED
+
+GROUPS = {"Sp": 5, "omega_ns": 298, "gamma": 0, "xi0a": 1e-4, "theta0a": 1e-4, "phi_h": "180 deg"}
+
+
+def grid_sweep(**extra) -> dict:
+    sweep = {
+        "command": "beam1d",
+        "base": {"groups": dict(GROUPS), "numerics": {"modes": 30}},
+        "axes": [
+            {"parameter": "Sp", "values": [0.5, 3, 8]},
+            {"parameter": "omega_ns", "values": [0, 50, 298, 700]},
+            {"parameter": "gamma", "values": [0, 0.01]},
+        ],
+    }
+    sweep.update(extra)
+    return sweep
+
+
+def write(tmp_path: Path, sweep: dict, name: str = "sweep.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(sweep, sort_keys=False))
+    return path
+
+
+def table_of(run) -> pd.DataFrame:
+    return run.table("sweep")
+
+
+# ------------------------------------------------------------------------------------ cross routes
+
+
+def test_block_route_equals_point_route(tmp_path):
+    block = api.sweep(grid_sweep(), runs_root=tmp_path, jobs=1)
+    point = api.sweep(grid_sweep(route="point"), runs_root=tmp_path, jobs=1)
+    assert block.result["route"]["route"].startswith("block")
+    assert point.result["route"]["route"].startswith("beam1d solve_point")
+    a, b = table_of(block), table_of(point)
+    assert len(a) == len(b) == 24
+    assert a["point"].tolist() == list(range(24))
+    np.testing.assert_allclose(a["V_cs"], b["V_cs"], rtol=1e-10, atol=1e-22)
+    np.testing.assert_allclose(a["max_slope_rad"], b["max_slope_rad"], rtol=1e-10)
+    # C order: the last axis (gamma) varies fastest
+    assert a["groups.gamma"].tolist()[:4] == [0.0, 0.01, 0.0, 0.01]
+
+
+def test_block_route_converges_to_the_exact_solution(tmp_path):
+    """Modes chosen by the block planner (auto, rtol 1e-6) against the exact closed form route."""
+    sweep = {
+        "command": "beam1d",
+        "base": {"groups": dict(GROUPS), "numerics": {"rtol": 1e-6}},
+        "axes": [{"parameter": "Sp", "values": {"start": 1, "stop": 12, "num": 12}},
+                 {"parameter": "omega_ns", "values": {"start": 0, "stop": 1400, "num": 57}}],
+    }
+    modal = api.sweep(sweep, runs_root=tmp_path, jobs=1)
+    exact_sweep = copy.deepcopy(sweep)
+    exact_sweep["base"]["numerics"] = {"method": "exact"}
+    exact = api.sweep(exact_sweep, runs_root=tmp_path, jobs=1)
+    route = modal.result["route"]
+    assert route["modes_converged"] and route["modal_rel_change"] <= 1e-6
+    assert route["modes"] <= 120  # cost guard: the planner stops at its cap
+    V_modal, V_exact = table_of(modal)["V_cs"].to_numpy(), table_of(exact)["V_cs"].to_numpy()
+    slope = table_of(exact)["max_slope_rad"].to_numpy()
+    inside = slope <= 0.25  # the linear beam's validity, where convergence is judged
+    assert inside.sum() > 100
+    assert np.max(np.abs(V_modal - V_exact)[inside]) <= 1e-4 * np.max(np.abs(V_exact[inside]))
+
+
+def test_massless_row_is_the_hyper_diffusion_solution(tmp_path):
+    """omega_ns = 0, gamma = 0: the block route against the exact route's massless limit (Sec 3.7)."""
+    from afms_cli.physics import cantilever, propulsion, uniform
+
+    Sp = np.array([0.5, 2.0, 5.0, 10.0, 20.0])
+    sweep = {"command": "beam1d", "base": {"groups": {**GROUPS, "omega_ns": 0}, "numerics": {"modes": 60}},
+             "axes": [{"parameter": "Sp", "values": Sp.tolist()}]}
+    V_block = table_of(api.sweep(sweep, runs_root=tmp_path, jobs=1))["V_cs"].to_numpy()
+    X, w = cantilever.gauss_legendre_unit(600)
+    xi, dxi = uniform.exact_profile(Sp**4, 0.0, 0.0, 1e-4, -1e-4 + 0j, X)
+    V_exact = propulsion.motility(propulsion.mean_thrust_kernel(2j * np.pi * xi, dxi), w)
+    np.testing.assert_allclose(V_block, V_exact, rtol=1e-5)
+
+
+# ----------------------------------------------------------------------------- store, resume, locks
+
+
+def point_sweep() -> dict:
+    """A sweep of 48 point-route cases (about 20 ms each), in chunks of two points."""
+    return {
+        "title": "kill test",
+        "command": "beam1d",
+        "base": {"groups": dict(GROUPS)},
+        "axes": [{"parameter": "Sp", "values": {"start": 1, "stop": 8, "num": 6}},
+                 {"parameter": "omega_ns", "values": {"start": 280, "stop": 320, "num": 8}}],
+        "route": "point",
+        "chunk_points": 2,
+    }
+
+
+def afms_process(path: Path, runs: Path, *extra: str) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    return subprocess.Popen([sys.executable, "-m", "afms_cli", "sweep", str(path), "--runs", str(runs), *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+
+
+def test_killed_five_times_then_resumed_gives_the_uninterrupted_table(tmp_path):
+    path = write(tmp_path, point_sweep())
+    reference = table_of(api.sweep(path, runs_root=tmp_path / "reference", jobs=1))
+    runs = tmp_path / "runs"
+    rng = np.random.default_rng(SEED)
+    stored = []
+    for kill in range(5):
+        process = afms_process(path, runs, "--jobs", "2" if kill == 2 else "1")
+        time.sleep(float(rng.uniform(0.8, 2.5)))
+        process.send_signal(signal.SIGKILL)
+        process.wait()
+        partial = list((runs / "sweep").glob(".partial-*"))
+        stored.append(len(list(partial[0].glob("chunk-*.parquet"))) if partial else None)
+    resumed = api.sweep(path, runs_root=runs, jobs=1)
+    assert resumed.result["points_cached"] > 0, stored  # it did resume from stored chunks
+    assert resumed.result["points_computed"] + resumed.result["points_cached"] == 48
+    pd.testing.assert_frame_equal(table_of(resumed), reference)
+    leftovers = [p.name for p in (runs / "sweep").iterdir() if p.name not in (".locks", resumed.run_dir.name)]
+    assert leftovers == []
+
+
+def test_two_processes_at_once_leave_one_consistent_result(tmp_path):
+    path = write(tmp_path, point_sweep())
+    runs = tmp_path / "runs"
+    processes = [afms_process(path, runs, "--jobs", "1", "--json") for _ in range(2)]
+    outputs = [process.communicate(timeout=300) for process in processes]
+    assert [process.returncode for process in processes] == [0, 0], outputs
+    payloads = [json.loads(out) for out, _ in outputs]
+    assert payloads[0]["run_dir"] == payloads[1]["run_dir"]
+    assert sorted(payload["points_computed"] for payload in payloads) == [0, 48]  # the second waited
+    folders = [p for p in (runs / "sweep").iterdir() if p.name != ".locks"]
+    assert len(folders) == 1
+    reference = table_of(api.sweep(path, runs_root=tmp_path / "reference", jobs=1))
+    pd.testing.assert_frame_equal(pd.read_parquet(payloads[0]["table"]), reference)
+
+
+def test_interrupted_sweep_keeps_its_chunks_and_resumes(tmp_path, monkeypatch):
+    import afms_cli.sweep as sweep_module
+
+    original, calls = sweep_module._point_task, {"n": 0}
+
+    def interrupted(*args):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise KeyboardInterrupt
+        return original(*args)
+
+    monkeypatch.setattr(sweep_module, "_point_task", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        api.sweep(point_sweep(), runs_root=tmp_path, jobs=1)
+    monkeypatch.setattr(sweep_module, "_point_task", original)
+    partial = next((tmp_path / "sweep").glob(".partial-*"))
+    assert len(list(partial.glob("chunk-*.parquet"))) == 3
+    resumed = api.sweep(point_sweep(), runs_root=tmp_path, jobs=1)
+    assert (resumed.result["points_cached"], resumed.result["points_computed"]) == (6, 42)
+    again = api.sweep(point_sweep(), runs_root=tmp_path, jobs=1)
+    assert again.cached and again.result["points_computed"] == 0 and again.result["points_cached"] == 48
+
+
+def test_parallel_run_equals_serial_run(tmp_path):
+    serial = table_of(api.sweep(point_sweep(), runs_root=tmp_path / "a", jobs=1))
+    parallel = table_of(api.sweep(point_sweep(), runs_root=tmp_path / "b", jobs=2))
+    pd.testing.assert_frame_equal(serial, parallel)
+
+
+# --------------------------------------------------------------------------------- failed points
+
+
+def test_a_failed_point_is_recorded_and_the_sweep_goes_on(tmp_path, monkeypatch):
+    import afms_cli.solvers.beam1d as beam1d
+
+    original = beam1d.solve_point
+
+    def fragile(case, progress=lambda m: None):
+        if case.groups.Sp == 3.0 and case.groups.omega_ns == 298.0:
+            raise SolverError("beam1d failed (LinAlgError: singular) [S_p=3, omega_ns=298]")
+        return original(case, progress)
+
+    monkeypatch.setattr(beam1d, "solve_point", fragile)
+    path = write(tmp_path, grid_sweep(route="point"))
+    result = CliRunner().invoke(build_app(), ["sweep", str(path), "--runs", str(tmp_path / "runs"), "--jobs", "1",
+                                              "--json"])
+    assert result.exit_code == 3, result.output
+    payload = json.loads(result.stdout)
+    assert payload["points_failed"] == 2  # gamma = 0 and 0.01
+    assert payload["failed"][0]["groups.Sp"] == 3.0 and "singular" in payload["failed"][0]["error"]
+    table = pd.read_parquet(payload["table"])
+    bad = table[table["error"].notna()]
+    assert len(bad) == 2 and bad["V_cs"].isna().all()
+    assert table[table["error"].isna()]["V_cs"].notna().all() and len(table) == 24
+
+
+def test_a_failing_block_is_redone_point_by_point(tmp_path, monkeypatch):
+    import afms_cli.solvers.beam1d_block as block
+
+    def broken(plan, columns):
+        raise MemoryError("simulated")
+
+    monkeypatch.setattr(block, "solve_block", broken)
+    run = api.sweep(grid_sweep(), runs_root=tmp_path, jobs=1)
+    assert run.result["points_failed"] == 0
+    assert table_of(run)["V_cs"].notna().all()
+
+
+# ---------------------------------------------------------------------------------- bad input
+
+
+BAD_SWEEPS = {
+    "unknown field path": (lambda s: s["axes"][0].update(parameter="groups.Spp"), "axes[0].parameter"),
+    "unknown section path": (lambda s: s["axes"][0].update(parameter="flagellum.lenght"), "axes[0].parameter"),
+    "empty axis": (lambda s: s["axes"][0].update(values=[]), "axes[0].values: empty"),
+    "step of the wrong sign": (lambda s: s["axes"][1].update(values={"start": 0, "stop": 10, "step": -1}),
+                               "axes[1].values.step"),
+    "step not dividing": (lambda s: s["axes"][1].update(values={"start": 0, "stop": 10, "step": 3}),
+                          "axes[1].values.step"),
+    "num and step": (lambda s: s["axes"][1].update(values={"start": 0, "stop": 10, "step": 1, "num": 3}),
+                     "axes.1.values"),
+    "impossible value": (lambda s: s["axes"][0].update(values=[1, -2]), "axes[0].values[1]"),
+    "log range from zero": (lambda s: s["axes"][1].update(values={"start": 0, "stop": 10, "num": 3,
+                                                                  "spacing": "log"}), "log spacing"),
+    "unknown key": (lambda s: s.update(axis=[]), "axis: unknown key"),
+    "missing command": (lambda s: s.pop("command"), "command: missing"),
+    "command not built": (lambda s: s.update(command="bar2d"), "not built yet"),
+    "zip of unequal axes": (lambda s: s.update(combine="zip"), "zip"),
+    "duplicate axis": (lambda s: s["axes"].append({"parameter": "groups.Sp", "values": [1]}), "appears twice"),
+    "report of an unswept column": (lambda s: s.update(report=[{"kind": "lines", "x": "flagellum.length"}]),
+                                    "report[0].x"),
+    "axes and optimise": (lambda s: s.update(optimise={"maximise": "V_cs", "parameters": [
+        {"parameter": "Sp", "bounds": [1, 2]}]}), "not both"),
+    "base with a scan": (lambda s: s["base"].update(scan={"parameter": "groups.Sp", "values": [1, 2]}), "base.scan"),
+}
+
+
+@pytest.mark.parametrize("problem", sorted(BAD_SWEEPS))
+def test_bad_sweep_files_exit_2_naming_the_problem(tmp_path, problem):
+    edit, expected = BAD_SWEEPS[problem]
+    sweep = grid_sweep()
+    edit(sweep)
+    path = write(tmp_path, sweep)
+    runs = tmp_path / "runs"
+    result = CliRunner().invoke(build_app(), ["sweep", str(path), "--runs", str(runs)])
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output
+    assert expected in result.stderr, result.stderr
+    assert all(line.startswith("error: ") for line in result.stderr.strip().splitlines())
+    assert not runs.exists()
+
+
+def test_group_axis_needs_a_base_given_by_groups(tmp_path):
+    sweep = {"command": "beam1d", "base": copy.deepcopy(INITIAL_SWIMMER),
+             "axes": [{"parameter": "Sp", "values": [1, 2]}]}
+    with pytest.raises(CaseError, match="dimensionless group"):
+        api.sweep(sweep, runs_root=tmp_path)
+    assert not tmp_path.joinpath("sweep").exists()
+
+
+def test_dimensional_axes_use_their_units(tmp_path):
+    base = copy.deepcopy(INITIAL_SWIMMER)
+    sweep = {"command": "beam1d", "base": base,
+             "axes": [{"parameter": "flagellum.length", "values": {"start": "240 um", "stop": "0.26 mm", "num": 3}}]}
+    run = api.sweep(sweep, runs_root=tmp_path, jobs=1)
+    table = table_of(run)
+    np.testing.assert_allclose(table["flagellum.length"], [240e-6, 250e-6, 260e-6])
+    assert run.result["axes"][0]["unit"] == "m"
+    single = api.beam1d(base, runs_root=tmp_path)  # the middle point is the base case itself
+    assert table["v_um_s"][1] == pytest.approx(single.result["v_um_s"], rel=1e-12)
+
+
+# ---------------------------------------------------------------------------------- CLI and JSON
+
+
+def test_cli_json_reports_points_and_answers_from_the_store(tmp_path):
+    path = write(tmp_path, grid_sweep())
+    app, runs = build_app(), tmp_path / "runs"
+    first = CliRunner().invoke(app, ["sweep", str(path), "--runs", str(runs), "--json", "--jobs", "1"])
+    assert first.exit_code == 0, first.output
+    payload = json.loads(first.stdout)
+    assert {"points", "points_computed", "points_cached", "table"} <= set(payload)
+    assert (payload["points"], payload["points_computed"], payload["points_cached"]) == (24, 24, 0)
+    assert Path(payload["table"]).is_file()
+    second = json.loads(CliRunner().invoke(app, ["sweep", str(path), "--runs", str(runs), "--json"]).stdout)
+    assert second["cached"] and (second["points_computed"], second["points_cached"]) == (0, 24)
+    human = CliRunner().invoke(app, ["sweep", str(path), "--runs", str(runs)])
+    assert "24 points" in human.stdout and "answered from the run store" in human.stdout
+
+
+def test_the_key_ignores_title_and_reports_but_not_values(tmp_path):
+    first = api.sweep(grid_sweep(title="one"), runs_root=tmp_path, jobs=1)
+    retitled = api.sweep(grid_sweep(title="two"), runs_root=tmp_path, jobs=1)
+    assert retitled.cached and retitled.run_dir == first.run_dir
+    other = grid_sweep()
+    other["axes"][0]["values"] = [0.5, 3, 9]
+    assert api.sweep(other, runs_root=tmp_path, jobs=1).run_dir != first.run_dir
+
+
+# ---------------------------------------------------------------------------------- optimisation
+
+
+def optimisation() -> dict:
+    return {
+        "command": "beam1d",
+        "base": {"groups": dict(GROUPS), "numerics": {"modes": 24}},
+        "optimise": {"maximise": "V_cs", "seed": 3, "generations": 4, "population": 4,
+                     "parameters": [{"parameter": "Sp", "bounds": [2, 10]},
+                                    {"parameter": "omega_ns", "bounds": [290, 310]}]},
+    }
+
+
+def test_optimisation_is_seeded_and_reports_its_history(tmp_path):
+    first = api.sweep(optimisation(), runs_root=tmp_path / "a", jobs=1)
+    second = api.sweep(optimisation(), runs_root=tmp_path / "b", jobs=2)
+    optimum = first.result["optimum"]
+    assert optimum == second.result["optimum"]
+    assert optimum["evaluations"] <= (4 + 1) * 4 * 2  # (generations + 1) x population x parameters
+    assert 2 <= optimum["parameters"]["groups.Sp"] <= 10 and 290 <= optimum["parameters"]["groups.omega_ns"] <= 310
+    table = table_of(first)
+    assert optimum["value"] == pytest.approx(table["V_cs"].max())
+    history = first.table("history")
+    assert list(history["generation"]) == list(range(1, len(history) + 1))
+    assert np.all(np.diff(history["best"]) >= 0)  # the best so far never gets worse
+    assert (first.run_dir / "optimum.yaml").is_file()
+    rerun = api.beam1d(str(first.run_dir / "optimum.yaml"), runs_root=tmp_path / "c")
+    assert rerun.result["V_cs"] == pytest.approx(optimum["value"], rel=1e-12)
+
+
+def test_interrupted_optimisation_resumes_to_the_same_optimum(tmp_path, monkeypatch):
+    import afms_cli.sweep as sweep_module
+
+    reference = api.sweep(optimisation(), runs_root=tmp_path / "reference", jobs=1)
+    original, calls = sweep_module._point_task, {"n": 0}
+
+    def interrupted(*args):
+        calls["n"] += 1
+        if calls["n"] == 10:  # inside the third population (pieces of two trials)
+            raise KeyboardInterrupt
+        return original(*args)
+
+    monkeypatch.setattr(sweep_module, "_point_task", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        api.sweep(optimisation(), runs_root=tmp_path / "runs", jobs=1)
+    monkeypatch.setattr(sweep_module, "_point_task", original)
+    resumed = api.sweep(optimisation(), runs_root=tmp_path / "runs", jobs=1)
+    assert resumed.result["points_cached"] > 0
+    assert resumed.result["optimum"] == reference.result["optimum"]
+    pd.testing.assert_frame_equal(table_of(resumed), table_of(reference))
+
+
+# ------------------------------------------------------------------------------------------ dask
+
+
+def test_dask_backend_equals_the_local_run(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    local = table_of(api.sweep(grid_sweep(), runs_root=tmp_path / "local", jobs=1))
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        remote = api.sweep(grid_sweep(), runs_root=tmp_path / "dask", backend="dask", scheduler=cluster.scheduler_address)
+    pd.testing.assert_frame_equal(local, table_of(remote))
+
+
+def test_dask_backend_without_a_scheduler_is_bad_input(tmp_path):
+    with pytest.raises(CaseError, match="--scheduler"):
+        api.sweep(grid_sweep(), runs_root=tmp_path, backend="dask")
