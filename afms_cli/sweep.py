@@ -27,6 +27,7 @@ import json
 import math
 import os
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -138,6 +139,7 @@ def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
             shutil.rmtree(partial)
         partial.mkdir(exist_ok=True)
         metadata = run_metadata("sweep", key, sweep.normalised())
+        started = time.perf_counter()
         with _executor(execution) as executor:
             if sweep.optimisation is not None:
                 from afms_cli.optimise import optimise
@@ -145,6 +147,9 @@ def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
                 outcome = optimise(sweep, partial, metadata, executor, progress)
             else:
                 outcome = _run_points(sweep, partial, metadata, executor, progress)
+        outcome.extra.setdefault("result", {})["timing"] = {
+            "jobs": execution.jobs if execution.backend == "loky" else None, "backend": execution.backend,
+            "points_s": time.perf_counter() - started}
         final = _finish(sweep, key, store, partial, metadata, outcome, source, force, progress)
     return _answer(store, final, key, computed=outcome.computed)
 
