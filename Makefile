@@ -52,10 +52,12 @@ chapter3:
 # Prints each Chapter 3 number of the thesis beside ours (the table kept in REPRODUCTION.md).
 reproduce3: chapter3
 	$(PYTHON) reproduction/chapter3.py
+	$(PYTHON) reproduction/chapter3_sweeps.py
 
 bench:
 	$(PYTHON) benchmarks/bench_beam1d_band.py
 	$(PYTHON) benchmarks/bench_cli.py
+	$(PYTHON) benchmarks/bench_sweep.py
 
 clean-runs:
 	rm -rf runs

@@ -137,14 +137,7 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
     result = _assemble_result(loaded, results)
     tables = _assemble_tables(loaded, results, entry.best_point_tables, result.get("best_point"))
     summary = {
-        "command": command,
-        "case_hash": key,
-        "afms_version": __version__,
-        "model_version": MODEL_VERSION,
-        "code_digest": code_digest(),
-        "schema_version": SCHEMA_VERSION,
-        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        "source": None if isinstance(case, dict) else str(case),
+        **summary_header(command, key, case),
         "warnings": _warnings(results),
         "tables": sorted(tables),
         "result": result,
@@ -161,6 +154,20 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
         final = store.commit(staged, command, key, replace=force)
     return RunResult(command, final, False, key, store.read_summary(final))
+
+
+def summary_header(command: str, key: str, source) -> dict:
+    """What every summary.json starts with: the command, the key, the versions, when, from which file."""
+    return {
+        "command": command,
+        "case_hash": key,
+        "afms_version": __version__,
+        "model_version": MODEL_VERSION,
+        "code_digest": code_digest(),
+        "schema_version": SCHEMA_VERSION,
+        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "source": None if isinstance(source, dict) else str(source),
+    }
 
 
 def _progress_bar(points, command: str, enabled: bool):

@@ -22,23 +22,18 @@ same seeded sequence and takes the stored evaluations instead of recomputing the
 from __future__ import annotations
 
 import copy
-import datetime as _dt
 import json
 import math
-import os
 import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
-from afms_cli import MODEL_VERSION, __version__
-from afms_cli.errors import AfmsError, CaseError, NotBuiltError, SolverError
-from afms_cli.provenance import code_digest
+from afms_cli.errors import AfmsError, CaseError, SolverError
 from afms_cli.registry import SOLVERS
-from afms_cli.runs import RunResult
+from afms_cli.runs import RunResult, summary_header
 from afms_cli.store import (
-    SCHEMA_VERSION,
     SUMMARY_FILE,
     RunStore,
     atomic_write_text,
@@ -283,7 +278,11 @@ def _block_plan(entry, sweep, progress):
         if not all(isinstance(value, (int, float)) for value in axis.values):
             return None
         probe[axis.parameter] = np.asarray(axis.values, dtype=float)[index]
-    plan = entry.load("plan_block")(sweep.base, probe)
+    try:
+        plan = entry.load("plan_block")(sweep.base, probe)
+    except Exception as error:  # noqa: BLE001 - the point route still works; say why the block route does not
+        progress(f"block route unavailable ({type(error).__name__}: {error}); solving one case at a time")
+        return None
     if plan is not None:
         progress("block route: " + ", ".join(f"{k} = {v:.3g}" if isinstance(v, float) else f"{k} = {v}"
                                              for k, v in plan.describe().items()))
@@ -524,14 +523,7 @@ def _finish(sweep, key: str, store: RunStore, partial: Path, metadata: dict, out
     result["reports"] = reductions(sweep, table.to_pandas())
     _check_finite(result)
     summary = {
-        "command": "sweep",
-        "case_hash": key,
-        "afms_version": __version__,
-        "model_version": MODEL_VERSION,
-        "code_digest": code_digest(),
-        "schema_version": SCHEMA_VERSION,
-        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        "source": None if isinstance(source, dict) else str(source),
+        **summary_header("sweep", key, source),
         "warnings": _warnings(table, outcome.messages),
         "tables": sorted([TABLE_FILE.removesuffix(".parquet"), *outcome.extra.get("tables", {}).keys()]),
         "result": result,

@@ -98,15 +98,19 @@ def main() -> None:
     row("Fig 3-21: small mass (omega_ns = 1) against massless, S_p >= 2", "acceptable error", f"{gap:.1e}")
 
     fig22 = sweep("fig3-22").table("sweep")
+    def zone(table, r2):
+        """S_p extent of V_cs >= 2 within 2 % of the resonance omega_ns = r2."""
+        near = table[np.abs(table["groups.omega_ns"] - r2) <= 0.02 * r2]
+        best = near.groupby("groups.Sp")["V_cs_1e6"].max()
+        hot = best[best >= 2].index
+        return (hot.min(), hot.max()) if len(hot) else (None, None)
+
     shifts = []
-    for n, r2 in enumerate(RESONANCES[RESONANCES <= 1400], start=1):
-        if n < 3:
-            continue
-        near = lambda table: table[np.isclose(table["groups.omega_ns"], np.round(r2))]  # noqa: E731
-        a, b = near(fig18), near(fig22)
-        shifts.append((n, a.loc[a["V_cs_1e6"].idxmax(), "groups.Sp"], b.loc[b["V_cs_1e6"].idxmax(), "groups.Sp"]))
-    row("Fig 3-22: S_p of the largest V_cs at resonance, gamma = 0 -> 0.01", "moves to lower S_p, more for higher orders",
-        "; ".join(f"n = {n}: {a:.2f} -> {b:.2f}" for n, a, b in shifts[:: max(1, len(shifts) // 5)]))
+    for n in (4, 8, 12):
+        (a0, a1), (b0, b1) = zone(fig18, RESONANCES[n - 1]), zone(fig22, RESONANCES[n - 1])
+        shifts.append(f"n = {n}: S_p {a0:.2f}-{a1:.2f} -> {b0:.2f}-{b1:.2f}")
+    row("Fig 3-22: zone with V_cs > 2 at a resonance, gamma = 0 -> 0.01", "moves to lower S_p, more for higher orders",
+        "; ".join(shifts))
 
     def sfb_length(table, sp):
         line = table[np.isclose(table["groups.Sp"], sp)]
@@ -143,12 +147,16 @@ def main() -> None:
         f"{50 * max(spread):.1f} % about the mean", "note E")
 
     fig27 = curves(sweep("fig3-27"), "groups.gamma")
-    base = fig27[0.0]["V_cs_1e6"].to_numpy()[1:]
-    ratio = {g: part["V_cs_1e6"].to_numpy()[1:] / base for g, part in fig27.items()}
-    row("Fig 3-27: V_cs off resonance (omega_ns = 801.91) with gamma = 0.1 against gamma = 0", "remarkably larger for all S_p",
-        f"{ratio[0.1].min():.2f}-{ratio[0.1].max():.2f} times (S_p = 0.02-40)")
+    at = [2.0, 5.0, 10.0, 20.0, 40.0]
+
+    def ratios(gamma):
+        return [float(np.interp(sp, fig27[gamma]["groups.Sp"], fig27[gamma]["V_cs_1e6"])
+                      / np.interp(sp, fig27[0.0]["groups.Sp"], fig27[0.0]["V_cs_1e6"])) for sp in at]
+
+    row("Fig 3-27: V_cs off resonance (omega_ns = 801.91), gamma = 0.1 over gamma = 0", "remarkably larger for all S_p",
+        "at S_p = " + ", ".join(f"{sp:g}" for sp in at) + ": " + ", ".join(f"{v:.3g}" for v in ratios(0.1)))
     row("Fig 3-27: the same for gamma = 0.001, 0.01", "nearly the same",
-        f"{ratio[0.001].min():.3f}-{ratio[0.001].max():.3f} and {ratio[0.01].min():.3f}-{ratio[0.01].max():.3f} times")
+        ", ".join(f"{v:.3f}" for v in ratios(0.001)) + " and " + ", ".join(f"{v:.3f}" for v in ratios(0.01)))
 
     optimum_run = sweep("table3-3-optimize")
     optimum = optimum_run.result["optimum"]

@@ -50,3 +50,23 @@ def test_appendix_a_and_galerkin_agree_over_fig_3_28(runs_root):
     series = lambda label: [p["v_um_s"] for p in result["points"] if p["series"] == label]  # noqa: E731
     averaged, closed = series("rho_s = 1 kg/m^3, averaged drag"), series("massless, Appendix A")
     assert np.max(np.abs(np.array(averaged) / np.array(closed) - 1)) < 1e-4
+
+
+def _band_at(run, threshold, line):
+    reduction = next(r for r in run.result["reports"] if r["kind"] == "band" and r["threshold"] == threshold)
+    return next(b for b in reduction["bands"] if abs(b["line"] - line) < 1e-9)
+
+
+def test_fig_3_19_map_bands(runs_root):
+    run = api.sweep(CONFIGS / "fig3-19.yaml", runs_root=runs_root)
+    band = _band_at(run, 2.0, 5.0)
+    assert (band["low"], band["high"]) == pytest.approx((297.49, 299.62), abs=0.01)  # thesis 297.5-299.5
+    sfb = _band_at(run, 1.0, 6.0)
+    assert (sfb["low"], sfb["high"]) == pytest.approx((296.43, 300.68), abs=0.01)  # thesis 296-301
+
+
+def test_fig_3_26_slope_is_minus_one(runs_root):
+    run = api.sweep(CONFIGS / "fig3-26.yaml", runs_root=runs_root)
+    fit = next(r for r in run.result["reports"] if r["kind"] == "maximum")["fit"]
+    assert fit["slope"] == pytest.approx(-0.991, abs=0.002)  # thesis -1
+    assert abs(fit["slope"] + 1) < 3 * fit["slope_stderr"] + 0.01

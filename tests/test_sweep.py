@@ -386,3 +386,54 @@ def test_dask_backend_equals_the_local_run(tmp_path):
 def test_dask_backend_without_a_scheduler_is_bad_input(tmp_path):
     with pytest.raises(CaseError, match="--scheduler"):
         api.sweep(grid_sweep(), runs_root=tmp_path, backend="dask")
+
+
+# ------------------------------------------------------------------------- other commands, combine
+
+
+def test_zip_combine_pairs_the_axes_and_base_may_be_a_path(tmp_path):
+    base = write(tmp_path, {"groups": dict(GROUPS), "numerics": {"modes": 30}}, name="base.yaml")
+    sweep = {"command": "beam1d", "base": "base.yaml", "combine": "zip",
+             "axes": [{"parameter": "Sp", "values": [1, 2, 3]}, {"parameter": "omega_ns", "values": [10, 20, 30]}]}
+    run = api.sweep(write(tmp_path, sweep), runs_root=tmp_path / "runs", jobs=1)
+    table = table_of(run)
+    assert table[["groups.Sp", "groups.omega_ns"]].values.tolist() == [[1, 10], [2, 20], [3, 30]]
+    assert base.is_file()
+
+
+def test_a_head_case_sweeps_through_its_point_route(tmp_path):
+    sweep = {"command": "head",
+             "base": {"fluid": {"viscosity": "0.02 Pa*s"},
+                      "actuation": {"frequency": "1 MHz", "pressure": "60 kPa", "head_motion": "droplet-phi90"}},
+             "axes": [{"parameter": "actuation.pressure", "values": {"start": "60 kPa", "stop": "300 kPa", "num": 5}}]}
+    run = api.sweep(sweep, runs_root=tmp_path, jobs=1)
+    table = table_of(run)
+    assert run.result["route"]["route"].startswith("head solve_point")
+    np.testing.assert_allclose(table["y0a_m"], 0.419e-6 * table["actuation.pressure"] / 1e6, rtol=1e-9)  # Eq 3.2
+
+
+# ------------------------------------------------------------------------------------ reductions
+
+
+def test_band_reduction_interpolates_its_edges():
+    from afms_cli.sweep_report import widest_bands
+
+    x = np.linspace(0, 10, 101)
+    frame = pd.DataFrame({"x": np.tile(x, 2), "line": np.repeat([1.0, 2.0], x.size),
+                          "v": np.concatenate([4 - (x - 5) ** 2, 1 - (x - 5) ** 2])})
+    result = widest_bands(frame, "x", "v", 0.0, "line")
+    first, second = result["bands"]
+    assert first["low"] == pytest.approx(3.0, abs=2e-3) and first["high"] == pytest.approx(7.0, abs=2e-3)
+    assert second["width"] == pytest.approx(2.0, abs=2e-3)
+    assert result["widest"]["line"] == 1.0
+
+
+def test_power_law_fit_recovers_the_exponent():
+    from afms_cli.sweep_report import maximum
+
+    gamma = np.geomspace(1e-3, 1e-2, 7)
+    rows = [{"g": g, "n": n, "s": s, "v": (1 + 0.1 * n) * 0.02 / g * np.exp(-s)} for g in gamma
+            for n in (1, 2, 3) for s in (0.0, 0.5)]
+    result = maximum(pd.DataFrame(rows), "g", "v", "n", "power_law")
+    assert result["fit"]["slope"] == pytest.approx(-1.0, abs=1e-12)
+    assert result["spread"][0]["spread"] == pytest.approx(0.2 / 1.2, rel=1e-12)

@@ -438,15 +438,21 @@ def _readback(model_cls, base_normal: dict, path: str, value, where: str):
     return canonical, unit, _json_at(case, path)
 
 
+def _field_path(parameter: str, where: str, base_normal: dict, model_cls) -> str:
+    """The dotted field path a swept or optimised parameter names (groups resolved); CaseError if none."""
+    try:
+        path = _resolve_group(parameter, base_normal)
+    except CaseError as error:
+        raise CaseError(f"{where}.parameter: {error.problems[0]}") from None
+    _check_path(model_cls, path, f"{where}.parameter")
+    return path
+
+
 def _axis(i: int, axis: Axis, base_normal: dict, model_cls) -> SweepAxis:
     import numpy as np
 
     where = f"axes[{i}]"
-    try:
-        path = _resolve_group(axis.parameter, base_normal)
-    except CaseError as error:
-        raise CaseError(f"{where}.parameter: {error.problems[0]}") from None
-    _check_path(model_cls, path, f"{where}.parameter")
+    path = _field_path(axis.parameter, where, base_normal, model_cls)
     if isinstance(axis.values, list):
         if not axis.values:
             raise CaseError(f"{where}.values: empty")
@@ -520,11 +526,7 @@ def _check_corners(axes: list[SweepAxis], combine: str, base_normal: dict, model
 
 def _parameter(i: int, parameter: OptimisedParameter, base_normal: dict, model_cls) -> SweepParameter:
     where = f"optimise.parameters[{i}]"
-    try:
-        path = _resolve_group(parameter.parameter, base_normal)
-    except CaseError as error:
-        raise CaseError(f"{where}.parameter: {error.problems[0]}") from None
-    _check_path(model_cls, path, f"{where}.parameter")
+    path = _field_path(parameter.parameter, where, base_normal, model_cls)
     low, unit, _ = _readback(model_cls, base_normal, path, parameter.bounds[0], f"{where}.bounds[0]")
     high, _, _ = _readback(model_cls, base_normal, path, parameter.bounds[1], f"{where}.bounds[1]")
     if isinstance(low, str) or isinstance(high, str):

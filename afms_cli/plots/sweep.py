@@ -308,11 +308,17 @@ def _lines(folder: Path, name: str, table, units: dict, spec: dict) -> str | Non
     curves, count, reduced = _curves(table, x, value, lines)
     fig, ax = figure()
     x_unit = _draw_curves(ax, curves, x, lines, units, bool(spec.get("log_y")))
+    return _finish(fig, ax, folder, name, spec, x, x_unit, value, f"{value} against {x}", count, reduced)
+
+
+def _finish(fig, ax, folder: Path, name: str, spec: dict, x: str, x_unit: str, value: str, default_title: str,
+            count: int, reduced: bool) -> str:
+    """Scales, labels, legend, title and note of a plot of `value` against x; saves it."""
     _set_scales(ax, bool(spec.get("log_x")), bool(spec.get("log_y")))
     ax.set_xlabel(_label(x, x_unit))
     ax.set_ylabel(value)
     legend_if_labelled(ax, fontsize=7)
-    _title(ax, spec, f"{value} against {x}")
+    _title(ax, spec, default_title)
     _note(ax, count, reduced)
     return save(fig, folder, name)
 
@@ -388,6 +394,8 @@ def _band(folder: Path, name: str, table, units: dict, spec: dict, reduction: di
     if reduction is None or "bands" not in reduction:
         reduction = {}  # no reduction in the summary: the threshold is drawn, no band shaded
     threshold = reduction.get("threshold", spec.get("threshold"))
+    if lines is not None and reduction.get("bands") and table[lines].nunique() > MAX_CURVES:
+        return _band_edges(folder, name, units, spec, reduction)
     curves, count, reduced = _curves(table, x, value, lines)
     fig, ax = figure()
     x_unit = _draw_curves(ax, curves, x, lines, units, bool(spec.get("log_y")))
@@ -400,12 +408,34 @@ def _band(folder: Path, name: str, table, units: dict, spec: dict, reduction: di
         where = "" if widest.get("line") is None or lines is None else f" ({_line_label(lines, widest['line'], units)})"
         ax.axvspan(low, high, color="tab:green", alpha=0.15, lw=0,
                    label=f"widest band {low:.4g}-{high:.4g}" + (f" {x_unit}" if x_unit else "") + where)
-    _set_scales(ax, bool(spec.get("log_x")), bool(spec.get("log_y")))
-    ax.set_xlabel(_label(x, x_unit))
-    ax.set_ylabel(value)
+    return _finish(fig, ax, folder, name, spec, x, x_unit, value,
+                   f"{value} against {x}: band where it reaches the threshold", count, reduced)
+
+
+def _band_edges(folder: Path, name: str, units: dict, spec: dict, reduction: dict) -> str | None:
+    """For many lines: the widest band's edges along x (vertical) against the line value (the SFB of Sec 3.7)."""
+    x, lines, value = reduction["x"], reduction["lines"], reduction["value"]
+    bands = sorted((b for b in reduction["bands"] if b.get("line") is not None), key=lambda b: b["line"])
+    if not bands:
+        return None
+    line = np.asarray([b["line"] for b in bands], float)
+    low = np.asarray([np.nan if b.get("low") is None else b["low"] for b in bands], float)
+    high = np.asarray([np.nan if b.get("high") is None else b["high"] for b in bands], float)
+    line_factor, line_unit = _factor(units.get(lines), line)
+    edges = np.concatenate([low[np.isfinite(low)], high[np.isfinite(high)]])
+    x_factor, x_unit = _factor(units.get(x), edges if edges.size else np.ones(1))
+    fig, ax = figure()
+    ax.fill_between(line * line_factor, low * x_factor, high * x_factor, color="tab:green", alpha=0.3, lw=0,
+                    label=f"{value} >= {reduction['threshold']:.4g}")
+    widest = reduction.get("widest")
+    if widest and widest.get("line") is not None:
+        ax.plot([widest["line"] * line_factor] * 2, [widest["low"] * x_factor, widest["high"] * x_factor], "k-", lw=1.5,
+                label=f"widest: {widest['low'] * x_factor:.4g}-{widest['high'] * x_factor:.4g} at "
+                      f"{_line_label(lines, widest['line'], units)}")
+    ax.set_xlabel(_label(lines, line_unit))
+    ax.set_ylabel(_label(x, x_unit))
     legend_if_labelled(ax, fontsize=7)
-    _title(ax, spec, f"{value} against {x}: band where it reaches the threshold")
-    _note(ax, count, reduced)
+    _title(ax, spec, f"Widest interval of {x} where {value} >= {reduction['threshold']:.4g}")
     return save(fig, folder, name)
 
 
