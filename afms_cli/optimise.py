@@ -73,7 +73,10 @@ def optimise(sweep, partial: Path, metadata: dict, executor, progress):
         else:
             state["reused"] += len(trials)
         bar.update(1)
-        return [energy(stored[trial]) for trial in trials]
+        energies = [energy(stored[trial]) for trial in trials]
+        if state["call"] == 1:
+            _check_first_population([stored[trial] for trial in trials], objective)
+        return energies
 
     def record(intermediate_result):
         energies = np.asarray(intermediate_result.population_energies, float)
@@ -125,6 +128,19 @@ def optimise(sweep, partial: Path, metadata: dict, executor, progress):
                    _messages_from(table, partial),
                    {"result": {"optimum": optimum}, "tables": {"history": history_columns} if history else {},
                     "files": files})
+
+
+def _check_first_population(rows: list[dict], objective: str) -> None:
+    """Stop at once when no trial of the first population gives the objective (it never will)."""
+    from afms_cli.errors import SolverError
+
+    if any(row.get("error") is None and isinstance(row.get(objective), (int, float)) for row in rows):
+        return
+    errors = [row["error"] for row in rows if row.get("error")]
+    if errors:
+        raise SolverError(f"every trial of the first population failed ({len(errors)}); the first: {errors[0]}")
+    raise SolverError(f"the base case gives no '{objective}' (e.g. v_max_um_s needs an actuation band); "
+                      "optimise one of its results")
 
 
 def _solve(sweep, trials: list[tuple], executor, point_task) -> dict[tuple, dict]:

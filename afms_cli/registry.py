@@ -38,6 +38,9 @@ class SolverEntry:
         solve_block(plan, columns) -> (results, errors, warnings).
     runner : str or None
         'module:function' running the whole command itself (sweep), instead of runs.run.
+    result_keys : tuple of str
+        The numeric headline results a point can have (columns of a sweep table; what a sweep may
+        optimise or report). Which of them a given case has depends on the case (e.g. a band).
     """
 
     name: str
@@ -51,6 +54,7 @@ class SolverEntry:
     plan_block: str | None = None
     solve_block: str | None = None
     runner: str | None = None
+    result_keys: tuple[str, ...] = ()
 
     @property
     def built(self) -> bool:
@@ -68,12 +72,17 @@ SOLVERS: dict[str, SolverEntry] = {
         SolverEntry("head", "Head heave and pitch amplitudes from the acoustic drive (Sec 3.2, Eq 3.1-3.3).",
                     case_model="afms_cli.cases.models:HeadCase", solve_point="afms_cli.solvers.head:solve_point",
                     plot="afms_cli.plots.head:plot_run",
+                    result_keys=("p_Pa", "f_Hz", "y0a_m", "theta0a_rad", "phi_h_deg", "A_acou_m", "y0a_over_A_acou",
+                                 "K_u_particle_m_per_Pa_s"),
                     ignored_sections=("flagellum", "material", "drag", "numerics", "outputs", "groups")),
         SolverEntry("beam1d", "1D beam swimmer: velocity, motility, resonances, profile (Chapter 3, App. A).",
                     case_model="afms_cli.cases.models:Beam1DCase", solve_point="afms_cli.solvers.beam1d:solve_point",
                     plot="afms_cli.plots.beam1d:plot_run", best_point_tables=("profile", "transient"),
                     plan_block="afms_cli.solvers.beam1d_block:plan_block",
-                    solve_block="afms_cli.solvers.beam1d_block:solve_block"),
+                    solve_block="afms_cli.solvers.beam1d_block:solve_block",
+                    result_keys=("V_cs", "V_cs_1e6", "Sp", "omega_ns", "gamma", "max_slope_rad", "f_Hz", "v_um_s", "c_bar",
+                                 "efficiency", "y0a_m", "theta0a_rad", "tip_amplitude_m", "v_max_um_s",
+                                 "f_at_max_Hz")),
         SolverEntry("sweep", "Parameter sweeps, maps and design optimisation over any solver (Chapter 3 maps).",
                     runner="afms_cli.sweep:run_sweep", plot="afms_cli.plots.sweep:plot_run"),
         SolverEntry("bar2d", "2D bar-joint swimmer with corrected RFT (Chapter 4.3-4.5).", issue=4),

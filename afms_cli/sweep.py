@@ -115,38 +115,89 @@ def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
         raise CaseError(f"--jobs: must be >= 1, got {execution.jobs}")
     if execution.backend == "dask" and not execution.scheduler:
         raise CaseError("--backend dask needs --scheduler ADDRESS (the Dask scheduler, e.g. tcp://host:8786)")
-    sweep = load_sweep(source, _case_model, _ignored_sections)
-    key = case_key("sweep", sweep.identity())
+    sweep = load_sweep(source, _case_model, _ignored_sections, _result_keys)
+    points_key = case_key("sweep", sweep.identity())  # the points: chunks, lock, the table
+    key = case_key("sweep", sweep.identity(with_reports=True))  # the run folder: points and reports
     store = RunStore(runs_root)
     existing = store.find("sweep", key)
     if existing is not None and not force:
-        return _answer(store, existing, key, computed=0)
-    (store.root / "sweep" / ".locks").mkdir(parents=True, exist_ok=True)
-    with _exclusive(store.root / "sweep" / ".locks" / key, progress):
-        existing = store.find("sweep", key)
-        if existing is not None and not force:  # another process finished it while we waited
-            return _answer(store, existing, key, computed=0)
-        _remove_stale_staging(store.root / "sweep", key)
-        partial = store.root / "sweep" / f".partial-{key}"
-        if force and partial.exists():
-            import shutil
-
-            shutil.rmtree(partial)
-        partial.mkdir(exist_ok=True)
-        metadata = run_metadata("sweep", key, sweep.normalised())
-        started = time.perf_counter()
-        with _executor(execution) as executor:
-            if sweep.optimisation is not None:
-                from afms_cli.optimise import optimise
-
-                outcome = optimise(sweep, partial, metadata, executor, progress)
+        return _answer(store, existing, key, computed=0, cached=True)
+    folder = store.root / "sweep"
+    with _executor(execution) as executor:  # connects to Dask first: a failure there writes nothing
+        (folder / ".locks").mkdir(parents=True, exist_ok=True)
+        with _exclusive(folder / ".locks" / points_key, progress):
+            partial = folder / f".partial-{points_key}"
+            existing = store.find("sweep", key)
+            if existing is not None and not force:  # another process finished it while we waited
+                _remove_partial(partial)
+                return _answer(store, existing, key, computed=0, cached=True)
+            _remove_stale_staging(folder, key)
+            if force:
+                _remove_partial(partial)
+            metadata = run_metadata("sweep", key, sweep.normalised())
+            started = time.perf_counter()
+            reused = None if force else _finished_points(store, points_key)
+            if reused is not None:  # the same points with other reports: re-report the stored table
+                progress(f"the points are stored in {reused}; drawing the reports again")
+                outcome = _reuse(reused)
             else:
-                outcome = _run_points(sweep, partial, metadata, executor, progress)
-        outcome.extra.setdefault("result", {})["timing"] = {
-            "jobs": execution.jobs if execution.backend == "loky" else None, "backend": execution.backend,
-            "points_s": time.perf_counter() - started}
-        final = _finish(sweep, key, store, partial, metadata, outcome, source, force, progress)
-    return _answer(store, final, key, computed=outcome.computed)
+                partial.mkdir(exist_ok=True)
+                if sweep.optimisation is not None:
+                    from afms_cli.optimise import optimise
+
+                    outcome = optimise(sweep, partial, metadata, executor, progress)
+                else:
+                    outcome = _run_points(sweep, partial, metadata, executor, progress)
+            outcome.extra.setdefault("result", {})["timing"] = {
+                "jobs": execution.jobs if execution.backend == "loky" else None, "backend": execution.backend,
+                "points_s": time.perf_counter() - started}
+            final = _finish(sweep, key, store, partial, metadata, outcome, source, force, progress)
+            atomic_write_text(_points_index(store, points_key), final.name)
+    return _answer(store, final, key, computed=outcome.computed, cached=False)
+
+
+def _points_index(store: RunStore, points_key: str) -> Path:
+    """The file naming the last finished run folder of these points (whatever its reports)."""
+    index = store.root / "sweep" / ".points"
+    index.mkdir(parents=True, exist_ok=True)
+    return index / points_key
+
+
+def _finished_points(store: RunStore, points_key: str) -> Path | None:
+    """A finished run folder holding these points, if any."""
+    index = store.root / "sweep" / ".points" / points_key
+    if not index.is_file():
+        return None
+    folder = store.find("sweep", index.read_text().strip())
+    return folder if folder is not None and (folder / TABLE_FILE).is_file() else None
+
+
+def _reuse(folder: Path) -> "Outcome":
+    """The Outcome of a finished run folder (its table, route, warnings, optimum), to report it again."""
+    import pyarrow.parquet as pq
+
+    from afms_cli.store import read_table
+
+    summary = RunStore.read_summary(folder)
+    result = summary["result"]
+    table = pq.read_table(folder / TABLE_FILE).replace_schema_metadata(None)
+    extra: dict = {"result": {}, "tables": {}, "files": {}}
+    if "optimum" in result:
+        extra["result"]["optimum"] = result["optimum"]
+        if (folder / "history.parquet").is_file():
+            extra["tables"]["history"] = {k: v.tolist() for k, v in read_table(folder / "history.parquet").items()}
+        for name in ("optimum.yaml",):
+            if (folder / name).is_file():
+                extra["files"][name] = (folder / name).read_text()
+    messages = {w["bound"]: w["message"] for w in summary.get("warnings", [])}
+    return Outcome(table, 0, table.num_rows, result["route"], messages, extra)
+
+
+def _remove_partial(partial: Path) -> None:
+    import shutil
+
+    if partial.exists():
+        shutil.rmtree(partial, ignore_errors=True)
 
 
 # ---------------------------------------------------------------------------------------------- points
@@ -172,6 +223,8 @@ def _run_points(sweep, partial: Path, metadata: dict, executor, progress) -> Out
     plan = _block_plan(entry, sweep, progress)
     size = _chunk_size(sweep, plan is not None)
     chunks = [(index, start, min(n, start + size)) for index, start in enumerate(range(0, n, size))]
+    _check_manifest(partial, {"points": n, "chunk_points": size, "route": "block" if plan is not None else "point"},
+                    progress)
     done = {index for index, _, _ in chunks if (partial / _chunk_name(index)).is_file()}
     cached = sum(stop - start for index, start, stop in chunks if index in done)
     todo = [chunk for chunk in chunks if chunk[0] not in done]
@@ -203,6 +256,19 @@ def _run_points(sweep, partial: Path, metadata: dict, executor, progress) -> Out
     messages = _messages_from(table, partial)
     route = plan.describe() if plan is not None else {"route": f"{sweep.command} solve_point, one case at a time"}
     return Outcome(table, n - cached, cached, route, messages, {})
+
+
+def _check_manifest(partial: Path, plan: dict, progress) -> None:
+    """Stored chunks are used only under the chunk plan they were written with (else they are dropped)."""
+    manifest = partial / "plan.json"
+    if manifest.is_file():
+        stored = json.loads(manifest.read_text())
+        if stored == plan:
+            return
+        progress(f"the stored chunks were cut differently ({stored} against {plan}); computing them again")
+        for chunk in partial.glob("chunk-*.parquet"):
+            chunk.unlink()
+    atomic_write_text(manifest, json.dumps(plan, sort_keys=True))
 
 
 def _chunk_name(index: int) -> str:
@@ -514,13 +580,15 @@ class _executor:
 def _finish(sweep, key: str, store: RunStore, partial: Path, metadata: dict, outcome: Outcome, source,
             force: bool, progress) -> Path:
     """Write the run folder (table, summary, plots) from the finished points; remove the partial folder."""
-    import shutil
-
     from afms_cli.sweep_report import reductions
 
     table = outcome.table
     result = _result(sweep, table, outcome)
-    result["reports"] = reductions(sweep, table.to_pandas())
+    try:
+        result["reports"] = reductions(sweep, table.to_pandas())
+    except Exception as error:  # noqa: BLE001 - a reduction that cannot be made is reported, the table is kept
+        result["reports"] = [{"problem": f"{type(error).__name__}: {error}"}]
+        progress(f"warning: the reports could not be reduced ({type(error).__name__}: {error})")
     _check_finite(result)
     summary = {
         **summary_header("sweep", key, source),
@@ -542,7 +610,7 @@ def _finish(sweep, key: str, store: RunStore, partial: Path, metadata: dict, out
         summary["plots"] = _plot(staged, summary, progress)
         atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
         final = store.commit(staged, "sweep", key, replace=force)
-    shutil.rmtree(partial, ignore_errors=True)
+    _remove_partial(partial)
     return final
 
 
@@ -610,14 +678,14 @@ def _plot(folder: Path, summary: dict, progress) -> list[str]:
         return []
 
 
-def _answer(store: RunStore, folder: Path, key: str, computed: int) -> RunResult:
+def _answer(store: RunStore, folder: Path, key: str, computed: int, cached: bool) -> RunResult:
     summary = store.read_summary(folder)
     result = dict(summary["result"])
     result["points_computed"] = computed
     result["points_cached"] = result["points"] - computed
     result["table"] = str(folder / TABLE_FILE)
     summary = {**summary, "result": result}
-    return RunResult("sweep", folder, computed == 0, key, summary)
+    return RunResult("sweep", folder, cached, key, summary)
 
 
 # --------------------------------------------------------------------------------------------- helpers
@@ -631,6 +699,10 @@ def _case_model(command: str):
     if not entry.built or entry.case_model is None:
         raise CaseError(f"command: afms {command} is not built yet (issue #{entry.issue})")
     return entry.load("case_model")
+
+
+def _result_keys(command: str) -> tuple[str, ...]:
+    return SOLVERS[command].result_keys
 
 
 def _ignored_sections(command: str) -> tuple[str, ...]:

@@ -18,7 +18,7 @@ import numpy as np
 def reductions(sweep, frame) -> list[dict]:
     """One entry per `maximum` or `band` report of the sweep, computed from its table (a DataFrame)."""
     out = []
-    ok = frame[frame["error"].isna()] if "error" in frame else frame
+    ok = frame  # failed points have null results: below any threshold, never a maximum
     for index, report in enumerate(sweep.reports):
         if report.kind not in ("maximum", "band"):
             continue
@@ -37,7 +37,7 @@ def maximum(frame, x: str, value: str, lines: str | None, fit: str) -> dict:
     keys = [x] if lines is None else [lines, x]
     grouped = frame.groupby(keys, sort=True)[value].max().reset_index()
     result: dict = {"kind": "maximum", "x": x, "value": value, "lines": lines,
-                    "maxima": [{k: float(v) for k, v in row.items()} for row in grouped.to_dict("records")]}
+                    "maxima": [{k: _plain(v) for k, v in row.items()} for row in grouped.to_dict("records")]}
     if fit == "power_law":
         usable = grouped[(grouped[x] > 0) & (grouped[value] > 0)]
         if len(usable) >= 2 and usable[x].nunique() >= 2:
@@ -64,7 +64,7 @@ def widest_bands(frame, x: str, value: str, threshold: float, lines: str | None)
         part = part.sort_values(x)
         xs, ys = part[x].to_numpy(float), part[value].to_numpy(float)
         band = _widest_run(xs, ys, threshold)
-        entry = {"line": None if label is None else float(label)}
+        entry = {"line": None if label is None else _plain(label)}
         if band is None:
             entry.update({"low": None, "high": None, "width": 0.0})
         else:
@@ -75,6 +75,11 @@ def widest_bands(frame, x: str, value: str, threshold: float, lines: str | None)
     widest = max((b for b in bands if b["width"] > 0), key=lambda b: b["width"], default=None)
     return {"kind": "band", "x": x, "value": value, "threshold": threshold, "lines": lines, "bands": bands,
             "widest": widest}
+
+
+def _plain(value):
+    """A table value as JSON: a float for numbers, text as it is."""
+    return value if isinstance(value, str) else float(value)
 
 
 def _widest_run(xs: np.ndarray, ys: np.ndarray, threshold: float):

@@ -125,6 +125,10 @@ def afms_process(path: Path, runs: Path, *extra: str) -> subprocess.Popen:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
 
 
+def stored_chunks(runs: Path) -> int:
+    return sum(len(list(partial.glob("chunk-*.parquet"))) for partial in (runs / "sweep").glob(".partial-*"))
+
+
 def test_killed_five_times_then_resumed_gives_the_uninterrupted_table(tmp_path):
     path = write(tmp_path, point_sweep())
     reference = table_of(api.sweep(path, runs_root=tmp_path / "reference", jobs=1))
@@ -132,17 +136,21 @@ def test_killed_five_times_then_resumed_gives_the_uninterrupted_table(tmp_path):
     rng = np.random.default_rng(SEED)
     stored = []
     for kill in range(5):
+        before = stored_chunks(runs)
         process = afms_process(path, runs, "--jobs", "2" if kill == 2 else "1")
-        time.sleep(float(rng.uniform(0.8, 2.5)))
+        deadline = time.monotonic() + 60
+        while stored_chunks(runs) <= before and process.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)  # until this run has stored a chunk of its own
+        time.sleep(float(rng.uniform(0.0, 0.4)))  # then a random moment
         process.send_signal(signal.SIGKILL)
         process.wait()
-        partial = list((runs / "sweep").glob(".partial-*"))
-        stored.append(len(list(partial[0].glob("chunk-*.parquet"))) if partial else None)
+        stored.append(stored_chunks(runs))
     resumed = api.sweep(path, runs_root=runs, jobs=1)
     assert resumed.result["points_cached"] > 0, stored  # it did resume from stored chunks
     assert resumed.result["points_computed"] + resumed.result["points_cached"] == 48
     pd.testing.assert_frame_equal(table_of(resumed), reference)
-    leftovers = [p.name for p in (runs / "sweep").iterdir() if p.name not in (".locks", resumed.run_dir.name)]
+    leftovers = [p.name for p in (runs / "sweep").iterdir()
+                 if p.name not in (".locks", ".points", resumed.run_dir.name)]
     assert leftovers == []
 
 
@@ -155,7 +163,7 @@ def test_two_processes_at_once_leave_one_consistent_result(tmp_path):
     payloads = [json.loads(out) for out, _ in outputs]
     assert payloads[0]["run_dir"] == payloads[1]["run_dir"]
     assert sorted(payload["points_computed"] for payload in payloads) == [0, 48]  # the second waited
-    folders = [p for p in (runs / "sweep").iterdir() if p.name != ".locks"]
+    folders = [p for p in (runs / "sweep").iterdir() if p.name not in (".locks", ".points")]
     assert len(folders) == 1
     reference = table_of(api.sweep(path, runs_root=tmp_path / "reference", jobs=1))
     pd.testing.assert_frame_equal(pd.read_parquet(payloads[0]["table"]), reference)
@@ -255,7 +263,22 @@ BAD_SWEEPS = {
     "axes and optimise": (lambda s: s.update(optimise={"maximise": "V_cs", "parameters": [
         {"parameter": "Sp", "bounds": [1, 2]}]}), "not both"),
     "base with a scan": (lambda s: s["base"].update(scan={"parameter": "groups.Sp", "values": [1, 2]}), "base.scan"),
+    "mixed list": (lambda s: s["axes"].append({"parameter": "numerics.modes", "values": [4, "auto"]}), "mixes"),
+    "fractional integer range": (lambda s: s["axes"].append(
+        {"parameter": "numerics.modes", "values": {"start": 4, "stop": 9, "num": 3}}), "whole numbers"),
+    "bare angle step": (lambda s: s["axes"].append(
+        {"parameter": "phi_h", "values": {"start": "0 deg", "stop": "180 deg", "step": 10}}), "angle step"),
+    "unknown report value": (lambda s: s.update(report=[{"kind": "lines", "x": "Sp", "value": "V_cs_typo"}]),
+                             "report[0].value"),
+    "unknown objective": (lambda s: optimise_instead(s, "V_cs_typo"), "optimise.maximise"),
+    "text objective": (lambda s: optimise_instead(s, "method"), "optimise.maximise"),
+    "integer optimised field": (lambda s: optimise_instead(s, "V_cs", "numerics.modes", [4, 40]), "whole numbers"),
 }
+
+
+def optimise_instead(sweep: dict, objective: str, parameter: str = "Sp", bounds=(1, 2)) -> None:
+    sweep.pop("axes")
+    sweep["optimise"] = {"maximise": objective, "parameters": [{"parameter": parameter, "bounds": list(bounds)}]}
 
 
 @pytest.mark.parametrize("problem", sorted(BAD_SWEEPS))
@@ -437,3 +460,79 @@ def test_power_law_fit_recovers_the_exponent():
     result = maximum(pd.DataFrame(rows), "g", "v", "n", "power_law")
     assert result["fit"]["slope"] == pytest.approx(-1.0, abs=1e-12)
     assert result["spread"][0]["spread"] == pytest.approx(0.2 / 1.2, rel=1e-12)
+
+
+
+# ------------------------------------------------------------------------------- review findings
+
+
+def test_changing_a_report_reuses_the_points_and_reports_anew(tmp_path):
+    sweep = {"command": "beam1d", "base": {"groups": dict(GROUPS), "numerics": {"modes": 30}},
+             "axes": [{"parameter": "omega_ns", "values": {"start": 290, "stop": 305, "num": 61}}],
+             "report": [{"kind": "band", "x": "omega_ns", "threshold": 1.0}]}
+    first = api.sweep(sweep, runs_root=tmp_path, jobs=1)
+    sweep["report"][0]["threshold"] = 0.1
+    second = api.sweep(sweep, runs_root=tmp_path, jobs=1)
+    assert second.run_dir != first.run_dir and not second.cached
+    assert (second.result["points_computed"], second.result["points_cached"]) == (0, 61)
+    wide, narrow = second.result["reports"][0]["widest"], first.result["reports"][0]["widest"]
+    assert second.result["reports"][0]["threshold"] == 0.1 and wide["width"] > narrow["width"]
+    pd.testing.assert_frame_equal(table_of(first), table_of(second))
+
+
+def test_a_range_on_an_integer_field_gives_whole_values(tmp_path):
+    sweep = grid_sweep()
+    sweep["axes"] = [{"parameter": "numerics.modes", "values": {"start": 10, "stop": 30, "step": 10}}]
+    table = table_of(api.sweep(sweep, runs_root=tmp_path, jobs=1))
+    assert table["numerics.modes"].tolist() == [10, 20, 30] and table["numerics.modes"].dtype.kind == "i"
+
+
+def test_a_maximum_report_along_a_text_axis_is_bad_input(tmp_path):
+    sweep = {"command": "beam1d", "base": copy.deepcopy(INITIAL_SWIMMER),
+             "axes": [{"parameter": "actuation.head_motion", "values": ["droplet-phi90", "droplet-phi89.983"]},
+                      {"parameter": "flagellum.length", "values": ["240 um", "250 um"]}],
+             "report": [{"kind": "maximum", "x": "actuation.head_motion", "value": "v_um_s"}]}
+    with pytest.raises(CaseError, match="numeric axis"):
+        api.sweep(sweep, runs_root=tmp_path)
+    sweep["report"] = [{"kind": "maximum", "x": "flagellum.length", "lines": "actuation.head_motion",
+                        "value": "v_um_s"}]
+    run = api.sweep(sweep, runs_root=tmp_path, jobs=1)
+    maxima = run.result["reports"][0]["maxima"]
+    assert {row["actuation.head_motion"] for row in maxima} == {"droplet-phi90", "droplet-phi89.983"}
+
+
+def test_an_optimisation_whose_first_population_all_fails_stops_at_once(tmp_path, monkeypatch):
+    import afms_cli.solvers.beam1d as beam1d
+
+    def broken(case, progress=lambda m: None):
+        raise SolverError("simulated failure [S_p=...]")
+
+    monkeypatch.setattr(beam1d, "solve_point", broken)
+    sweep = optimisation()
+    with pytest.raises(SolverError, match="first population failed"):
+        api.sweep(sweep, runs_root=tmp_path, jobs=1)
+    assert not list((tmp_path / "sweep").glob("[0-9a-f]*"))
+
+
+def test_chunks_cut_under_another_plan_are_recomputed(tmp_path):
+    reference = table_of(api.sweep(point_sweep(), runs_root=tmp_path / "reference", jobs=1))
+    runs = tmp_path / "runs"
+    import afms_cli.sweep as sweep_module
+    from afms_cli.cases.sweep import load_sweep
+    from afms_cli.store import case_key
+
+    loaded = load_sweep(point_sweep(), sweep_module._case_model, sweep_module._ignored_sections)
+    partial = runs / "sweep" / f".partial-{case_key('sweep', loaded.identity())}"
+    partial.mkdir(parents=True)
+    (partial / "plan.json").write_text(json.dumps({"points": 48, "chunk_points": 8, "route": "point"}))
+    pd.DataFrame({"point": range(8), "V_cs": [0.0] * 8}).to_parquet(partial / "chunk-0000000.parquet")
+    resumed = api.sweep(point_sweep(), runs_root=runs, jobs=1)
+    assert resumed.result["points_computed"] == 48
+    pd.testing.assert_frame_equal(table_of(resumed), reference)
+
+
+def test_an_unreachable_dask_scheduler_fails_without_writing(tmp_path):
+    pytest.importorskip("distributed")
+    with pytest.raises(SolverError, match="Dask scheduler"):
+        api.sweep(grid_sweep(), runs_root=tmp_path / "runs", backend="dask", scheduler="tcp://127.0.0.1:9")
+    assert not (tmp_path / "runs").exists()

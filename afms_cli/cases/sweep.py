@@ -259,9 +259,12 @@ class Sweep:
     def n_points(self) -> int:
         return math.prod(self.shape) if self.axes else 0
 
-    def identity(self) -> dict:
-        """What identifies the sweep's results (hashed): no title, no report (plots change no result)."""
+    def identity(self, with_reports: bool = False) -> dict:
+        """What identifies the sweep's points (hashed), without the title; `with_reports`: and its reports
+        (the reductions in the summary and the plots), which identify the run folder."""
         out: dict[str, Any] = {"command": self.command, "base": self.base_raw}
+        if with_reports:
+            out["report"] = [report.model_dump(mode="json") for report in self.reports]
         if self.axes:
             out["axes"] = [axis.spec for axis in self.axes]
             out["combine"] = self.combine
@@ -307,7 +310,8 @@ def _spec_as_file(axis: SweepAxis):
             "spacing": spec["spacing"]}
 
 
-def load_sweep(source: str | Path | dict, model_for: Any, ignored_sections_for: Any) -> Sweep:
+def load_sweep(source: str | Path | dict, model_for: Any, ignored_sections_for: Any,
+               result_keys_for: Any = lambda command: ()) -> Sweep:
     """Validate and normalise a sweep file (or mapping).
 
     Parameters
@@ -317,6 +321,8 @@ def load_sweep(source: str | Path | dict, model_for: Any, ignored_sections_for: 
         command name -> its case model class (CaseError if the command has none).
     ignored_sections_for : callable
         command name -> the sections it ignores.
+    result_keys_for : callable
+        command name -> its numeric headline results (what may be optimised or reported; empty: unchecked).
 
     Raises
     ------
@@ -327,12 +333,12 @@ def load_sweep(source: str | Path | dict, model_for: Any, ignored_sections_for: 
     raw = dict(source) if isinstance(source, dict) else read_yaml(source)
     folder = Path(source).parent if origin is not None else Path.cwd()
     try:
-        return _load_sweep(raw, folder, model_for, ignored_sections_for)
+        return _load_sweep(raw, folder, model_for, ignored_sections_for, result_keys_for)
     except CaseError as error:
         raise CaseError(error.problems, source=origin) from None
 
 
-def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for) -> Sweep:
+def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for, result_keys_for) -> Sweep:
     try:
         sweep_file = SweepFile.model_validate(raw)
     except ValidationError as error:
@@ -369,13 +375,25 @@ def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for) -> Swe
         corners = [{p.parameter: p.override(p.low) for p in parameters}, {p.parameter: p.override(p.high) for p in parameters}]
         for corner in corners:
             _validate_with(model_cls, base_normal, corner, "optimise.parameters at its bounds")
+    results = tuple(result_keys_for(sweep_file.command))
+    if sweep_file.optimise is not None and results and sweep_file.optimise.objective not in results:
+        sense = "maximise" if sweep_file.optimise.maximise is not None else "minimise"
+        raise CaseError(f"optimise.{sense}: '{sweep_file.optimise.objective}' is not a numeric result of "
+                        f"{sweep_file.command} (one of: {', '.join(results)})")
     columns = set(paths) | {p.parameter for p in parameters}
+    text_axes = {axis.parameter for axis in axes if isinstance(axis.values[0], str)}
     for i, report in enumerate(sweep_file.report):
         for name in ("x", "y", "lines"):
             path = getattr(report, name)
             if path is not None and _resolve_group(path, base_normal) not in columns:
                 raise CaseError(f"report[{i}].{name}: '{path}' is not a swept parameter "
                                 f"(the sweep varies: {', '.join(sorted(columns))})")
+        if report.kind in ("maximum", "band") and _resolve_group(report.x, base_normal) in text_axes:
+            raise CaseError(f"report[{i}].x: a {report.kind} report runs along a numeric axis; '{report.x}' takes names "
+                            "(use it as 'lines')")
+        if results and report.value not in results:
+            raise CaseError(f"report[{i}].value: '{report.value}' is not a numeric result of {sweep_file.command} "
+                            f"(one of: {', '.join(results)})")
     reports = [report.model_copy(update={name: _resolve_group(getattr(report, name), base_normal)
                                          for name in ("x", "y", "lines") if getattr(report, name) is not None})
                for report in sweep_file.report]
@@ -464,12 +482,17 @@ def _axis(i: int, axis: Axis, base_normal: dict, model_cls) -> SweepAxis:
             values.append(canonical)
         if len(set(values)) != len(values):
             raise CaseError(f"{where}.values: a value appears twice")
+        kinds = {type(value) for value in values}
+        if len(kinds) > 1:
+            raise CaseError(f"{where}.values: mixes {' and '.join(sorted(k.__name__ for k in kinds))} values "
+                            f"({values}); sweep one kind per axis (a column of the table has one type)")
         return SweepAxis(path, values, unit, {"parameter": path, "values": list(values), "unit": unit})
     spec = axis.values
     start, unit, _ = _readback(model_cls, base_normal, path, spec.start, f"{where}.values.start")
     stop, _, _ = _readback(model_cls, base_normal, path, spec.stop, f"{where}.values.stop")
     if not isinstance(start, float) and not isinstance(start, int):
         raise CaseError(f"{where}.values: a range needs a numeric parameter; '{path}' takes names")
+    integer = isinstance(start, int) and isinstance(stop, int)
     start, stop = float(start), float(stop)
     if spec.step is not None:
         step = _step_value(spec.step, unit, f"{where}.values.step")
@@ -477,10 +500,10 @@ def _axis(i: int, axis: Axis, base_normal: dict, model_cls) -> SweepAxis:
             raise CaseError(f"{where}.values.step: {spec.step} does not lead from start ({start:g}) to stop "
                             f"({stop:g}); the step must be non-zero and have the sign of stop - start")
         count = (stop - start) / step
-        num = int(math.floor(count + 1e-9)) + 1
         if abs(count - round(count)) > 1e-9 * max(1.0, abs(count)):
             raise CaseError(f"{where}.values.step: {spec.step} does not divide stop - start ({stop - start:g}) "
                             "into whole steps; give 'num' or a step that does")
+        num = int(round(count)) + 1
         if num > MAX_SWEEP_POINTS:
             raise CaseError(f"{where}.values.step: gives {num} values, more than {MAX_SWEEP_POINTS}")
     else:
@@ -494,12 +517,20 @@ def _axis(i: int, axis: Axis, base_normal: dict, model_cls) -> SweepAxis:
     from afms_cli.units import round_significant
 
     values = [round_significant(float(value)) for value in grid]
+    if integer:  # an integer field (numerics.modes): whole values only, stored as int
+        if any(value != round(value) for value in values):
+            raise CaseError(f"{where}.values: '{path}' takes whole numbers; {num} values from {start:g} to {stop:g} "
+                            "are not all whole (give a list, or a step of a whole number)")
+        values = [int(round(value)) for value in values]
+        start, stop = int(start), int(stop)
     normal = {"start": start, "stop": stop, "num": num, "spacing": spec.spacing}
     return SweepAxis(path, values, unit, {"parameter": path, "values": normal, "unit": unit})
 
 
 def _step_value(step, unit: str | None, where: str) -> float:
     if isinstance(step, (int, float)) and not isinstance(step, bool):
+        if unit in ("deg", "rad") and step != 0:
+            raise CaseError(f"{where}: give the unit of this angle step, e.g. '{step} deg' or '{step} rad'")
         return float(step)
     from afms_cli.units import to_unit
 
@@ -531,6 +562,9 @@ def _parameter(i: int, parameter: OptimisedParameter, base_normal: dict, model_c
     high, _, _ = _readback(model_cls, base_normal, path, parameter.bounds[1], f"{where}.bounds[1]")
     if isinstance(low, str) or isinstance(high, str):
         raise CaseError(f"{where}: '{path}' takes names; only numeric parameters can be optimised")
+    if isinstance(low, int) or isinstance(high, int):
+        raise CaseError(f"{where}: '{path}' takes whole numbers; differential evolution varies real-valued "
+                        "parameters (sweep it with an axis instead)")
     if not float(low) < float(high):
         raise CaseError(f"{where}.bounds: the lower bound ({low:g}) must be below the upper ({high:g})")
     if parameter.scale == "log" and not float(low) > 0:
