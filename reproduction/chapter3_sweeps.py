@@ -122,10 +122,11 @@ def main() -> None:
     fig23 = sweep("fig3-23").table("sweep")
     best = fig23.groupby("groups.gamma")["V_cs_1e6"].max()
     above = best[best >= 1]
+    shown = (1e-4, 1e-3, 1e-2, 0.03, 0.05, 0.1)
     row("Fig 3-23: gamma giving V_cs > 1 in resonance zones at S_p = 2", "0.001-0.01 (V_cs < 1 without damping, "
-        "and for gamma > 0.05)", f"{above.index.min():.2g}-{above.index.max():.2g}; max V_cs {best.iloc[0]:.2f} at "
-        f"gamma = 1e-4, {best.max():.2f} at gamma = {best.idxmax():.2g}, {float(np.interp(0.05, best.index, best)):.2f} at 0.05",
-        "note E")
+        "and for gamma > 0.05)", f"gamma <= {above.index.max():.2g}; largest V_cs over omega_ns at gamma = "
+        + ", ".join(f"{g:g}" for g in shown) + ": " + ", ".join(
+            f"{float(np.interp(np.log(g), np.log(best.index), best.to_numpy())):.3g}" for g in shown), "note E")
 
     for name, gamma, published in (("fig3-24", 0.001, "1/3-1/4"), ("fig3-25", 0.01, "1/30-1/40")):
         damped = curves(sweep(name), "groups.omega_ns")
@@ -135,8 +136,7 @@ def main() -> None:
             f"{'monotonically decreasing' if monotone else 'not monotonic'} from S_p = 0; maxima "
             + ", ".join(f"{m:.2f}" for m in maxima))
         row(f"Fig {name[3:]}: its maxima over Fig 3-20's peaks", published,
-            ", ".join(f"1/{p[2] / m:.0f}" for p, m in zip(peaks, maxima)) + " (over the peaks within the linear beam: "
-            + ", ".join(f"1/{v / m:.1f}" for (_, _, v), m in zip(valid_peaks, maxima)) + ")", "note E")
+            ", ".join(f"1/{p[2] / m:.0f}" for p, m in zip(peaks, maxima)), "note E")
 
     fig26 = report(sweep("fig3-26"), "maximum")
     fit, spread = fig26["fit"], [s["spread"] for s in fig26["spread"]]
@@ -147,16 +147,17 @@ def main() -> None:
         f"{50 * max(spread):.1f} % about the mean", "note E")
 
     fig27 = curves(sweep("fig3-27"), "groups.gamma")
-    at = [2.0, 5.0, 10.0, 20.0, 40.0]
+    at = [2.0, 10.0, 20.0]
 
-    def ratios(gamma):
-        return [float(np.interp(sp, fig27[gamma]["groups.Sp"], fig27[gamma]["V_cs_1e6"])
-                      / np.interp(sp, fig27[0.0]["groups.Sp"], fig27[0.0]["V_cs_1e6"])) for sp in at]
+    def profile(gamma):
+        part = fig27[gamma]
+        i = part["V_cs_1e6"].idxmax()
+        values = ", ".join(f"{float(np.interp(sp, part['groups.Sp'], part['V_cs_1e6'])):.4f}" for sp in at)
+        return f"gamma = {gamma:g}: {values}; peak {part.loc[i, 'V_cs_1e6']:.4f} at S_p = {part.loc[i, 'groups.Sp']:.1f}"
 
-    row("Fig 3-27: V_cs off resonance (omega_ns = 801.91), gamma = 0.1 over gamma = 0", "remarkably larger for all S_p",
-        "at S_p = " + ", ".join(f"{sp:g}" for sp in at) + ": " + ", ".join(f"{v:.3g}" for v in ratios(0.1)))
-    row("Fig 3-27: the same for gamma = 0.001, 0.01", "nearly the same",
-        ", ".join(f"{v:.3f}" for v in ratios(0.001)) + " and " + ", ".join(f"{v:.3f}" for v in ratios(0.01)))
+    row("Fig 3-27: V_cs off resonance (omega_ns = 801.91) at S_p = 2, 10, 20, and its peak",
+        "gamma = 0.1 remarkably larger for all S_p; the other gamma nearly the same",
+        "; ".join(profile(g) for g in (0.0, 0.001, 0.01, 0.1)), "note G")
 
     optimum_run = sweep("table3-3-optimize")
     optimum = optimum_run.result["optimum"]
