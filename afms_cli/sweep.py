@@ -526,7 +526,7 @@ class _Executor:
             from joblib import parallel_config
 
             with parallel_config(backend="dask"):
-                for i, result in Parallel(n_jobs=-1, return_as="generator_unordered")(calls):
+                for i, result in Parallel(n_jobs=-1, return_as="generator_unordered", batch_size=1)(calls):
                     yield heads[i], result
             return
         jobs = min(self.execution.jobs, len(tasks))
@@ -534,7 +534,7 @@ class _Executor:
             for i, (*_, (fn, args)) in enumerate(tasks):
                 yield heads[i], fn(*args)
             return
-        for i, result in Parallel(n_jobs=jobs, backend="loky", return_as="generator_unordered")(calls):
+        for i, result in Parallel(n_jobs=jobs, backend="loky", return_as="generator_unordered", batch_size=1)(calls):
             yield heads[i], result
 
     def map_list(self, fn, argument_lists: list) -> list:

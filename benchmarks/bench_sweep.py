@@ -4,7 +4,8 @@
    wall time of the whole process and peak memory of the process tree (goal: < 30 s, < 2 GiB).
 2. The same sweep on 1 worker (the block route's parallel speed-up).
 3. Parallel efficiency where points are expensive: transient tapered beam1d cases one at a time,
-   1 and 2 workers (goal: 2 workers 1.7x faster or better).
+   1 and 2 workers (goal: 2 workers 1.7x faster or better), and the machine's ceiling for the same work
+   (two independent 1-worker sweeps at once).
 4. A cached answer of the finished 561,801-point sweep, whole process (goal: < 2 s).
 
 Run: python benchmarks/bench_sweep.py
@@ -30,14 +31,14 @@ REPO = Path(__file__).resolve().parents[1]
 AFMS = [sys.executable, "-m", "afms_cli", "sweep"]
 
 #: Expensive points: the Sec 3.5 transient (solve_ivp BDF from rest, 24 modes) of the tapered Sec 3.9
-#: swimmer, integrated for 16 periods, over flagellum length and taper: 60 cases, one at a time.
+#: swimmer, integrated for 40 periods, over flagellum length and taper: 40 cases of about 1 s, one at a time.
 EXPENSIVE_SWEEP = {
     "title": "benchmark: transient tapered beam1d cases, one at a time",
     "command": "beam1d",
     "base": "SEC35",
     "axes": [{"parameter": "flagellum.length", "values": {"start": "150 um", "stop": "240 um", "num": 10}},
-             {"parameter": "flagellum.taper", "values": [0.4, 0.5, 0.6, 0.7, 0.8, 0.9]},
-             {"parameter": "numerics.transient.periods", "values": [16]}],
+             {"parameter": "flagellum.taper", "values": [0.6, 0.7, 0.8, 0.9]},
+             {"parameter": "numerics.transient.periods", "values": [40]}],
     "chunk_points": 1,
 }
 
@@ -118,6 +119,13 @@ def main() -> None:
               f"{solving[2]:.2f} s: parallel speed-up {solving[1] / solving[2]:.2f}x")
         print(f"  whole process (imports, plots): 1 worker {times[1]:.2f} s, 2 workers {times[2]:.2f} s: "
               f"{times[1] / times[2]:.2f}x")
+        # The machine's own ceiling for this work: two independent 1-worker sweeps at the same time.
+        processes = [subprocess.Popen(AFMS + [str(sweep_file), "--runs", str(root / f"ceiling-{i}"), "--json", "--jobs", "1"],
+                                      stdout=subprocess.PIPE, stderr=subprocess.DEVNULL) for i in range(2)]
+        together = [json.loads(process.communicate()[0])["timing"]["points_s"] for process in processes]
+        ceiling = 2 * solving[1] / max(together)
+        print(f"  ceiling of this machine for this work: two independent 1-worker sweeps at once take "
+              f"{together[0]:.2f} s and {together[1]:.2f} s (alone {solving[1]:.2f} s): at most {ceiling:.2f}x")
 
 
 if __name__ == "__main__":
