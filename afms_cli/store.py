@@ -76,24 +76,13 @@ def write_table(path: Path, columns: dict[str, Any], metadata: dict[str, str]) -
     `metadata` is stored in the Parquet schema's key-value metadata (e.g. the normalised case).
     """
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
     arrays = {name: pa.array(list(values) if isinstance(values, (list, tuple)) else values) for name, values in columns.items()}
-    table = pa.table(arrays).replace_schema_metadata({key: value for key, value in metadata.items()})
-    path = Path(path)
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    os.close(handle)
-    try:
-        pq.write_table(table, temporary)
-        os.chmod(temporary, FILE_MODE)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    write_arrow_table(path, pa.table(arrays), metadata)
 
 
 def write_arrow_table(path: Path, table, metadata: dict[str, str]) -> None:
-    """Write a pyarrow Table as Parquet, atomically, with `metadata` added to its schema."""
+    """Write a pyarrow Table as Parquet, atomically, with `metadata` added to its schema's metadata."""
     import pyarrow.parquet as pq
 
     table = table.replace_schema_metadata({**(table.schema.metadata or {}), **metadata})
