@@ -125,7 +125,7 @@ def optimise(sweep, partial: Path, metadata: dict, executor, progress):
     if state["reused"]:
         progress(f"resumed: {state['reused']} stored evaluations replayed")
     return Outcome(table, state["evaluated"], table.num_rows - state["evaluated"], route,
-                   _messages_from(table, partial),
+                   _messages_from(partial),
                    {"result": {"optimum": optimum}, "tables": {"history": history_columns} if history else {},
                     "files": files})
 

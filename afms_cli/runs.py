@@ -75,7 +75,8 @@ class RunResult:
         return read_table(self.run_dir / f"{name}.parquet")
 
 
-def _quiet(message: str) -> None:
+def quiet(message: str) -> None:
+    """A progress callback that says nothing."""
     return None
 
 
@@ -102,7 +103,7 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
     SolverError
         A solver failed (nothing is written).
     """
-    progress = progress or _quiet
+    progress = progress or quiet
     entry = SOLVERS.get(command)
     if entry is None:
         raise NotBuiltError(f"unknown command {command!r}")
@@ -123,8 +124,8 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
     solve_point = entry.load("solve_point")
     results = []
     many = len(loaded.points) > 1
-    point_progress = _quiet if many else progress  # one bar for many points, not a line per point
-    for point in _progress_bar(loaded.points, command, enabled=many and progress is not _quiet):
+    point_progress = quiet if many else progress  # one bar for many points, not a line per point
+    for point in _progress_bar(loaded.points, command, enabled=many and progress is not quiet):
         label = _point_label(point, loaded.scan_parameter)
         try:
             results.append(solve_point(point.case, point_progress))
@@ -142,7 +143,7 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         "tables": sorted(tables),
         "result": result,
     }
-    _check_finite(summary["result"], command)
+    check_finite(summary["result"], command)
     metadata = run_metadata(command, key, normalised)
     with store.staging(command, key) as staged:
         import yaml
@@ -150,7 +151,7 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         atomic_write_text(staged / "case.yaml", yaml.safe_dump(normalised, sort_keys=False, allow_unicode=True))
         for name, columns in tables.items():
             write_table(staged / f"{name}.parquet", columns, metadata)
-        summary["plots"] = _plot(entry, staged, summary, progress)
+        summary["plots"] = draw_plots(entry, staged, summary, progress)
         atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
         final = store.commit(staged, command, key, replace=force)
     return RunResult(command, final, False, key, store.read_summary(final))
@@ -278,18 +279,19 @@ def _warnings(results) -> list[dict]:
     return list(seen.values())
 
 
-def _check_finite(value: Any, command: str) -> None:
+def check_finite(value: Any, command: str) -> None:
+    """SolverError if a summary holds NaN or infinity anywhere (nothing is written then)."""
     if isinstance(value, float) and not math.isfinite(value):
         raise SolverError(f"afms {command} produced a non-finite result; nothing was written")
     if isinstance(value, dict):
         for item in value.values():
-            _check_finite(item, command)
+            check_finite(item, command)
     if isinstance(value, list):
         for item in value:
-            _check_finite(item, command)
+            check_finite(item, command)
 
 
-def _plot(entry, folder: Path, summary: dict, progress) -> list[str]:
+def draw_plots(entry, folder: Path, summary: dict, progress) -> list[str]:
     """Draw the run's plots from its files; a plotting failure is reported, never loses the results."""
     if entry.plot is None:
         return []

@@ -32,7 +32,7 @@ from typing import Any, Callable
 
 from afms_cli.errors import AfmsError, CaseError, SolverError
 from afms_cli.registry import SOLVERS
-from afms_cli.runs import RunResult, summary_header
+from afms_cli.runs import RunResult, check_finite, draw_plots, quiet, summary_header
 from afms_cli.store import (
     SUMMARY_FILE,
     RunStore,
@@ -108,7 +108,7 @@ def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
     """
     from afms_cli.cases.sweep import load_sweep
 
-    progress = progress or _quiet
+    progress = progress or quiet
     if execution.backend not in BACKENDS:
         raise CaseError(f"--backend: must be one of {', '.join(BACKENDS)}, got {execution.backend!r}")
     if execution.jobs < 1:
@@ -253,7 +253,7 @@ def _run_points(sweep, partial: Path, metadata: dict, executor, progress) -> Out
     for index, _, _ in chunks:
         tables.append(pq.read_table(partial / _chunk_name(index)))
     table = _concat(tables)
-    messages = _messages_from(table, partial)
+    messages = _messages_from(partial)
     route = plan.describe() if plan is not None else {"route": f"{sweep.command} solve_point, one case at a time"}
     return Outcome(table, n - cached, cached, route, messages, {})
 
@@ -283,22 +283,12 @@ def _chunk_size(sweep, block: bool) -> int:
     return max(1, min(POINT_CHUNK_MAX, sweep.n_points // POINT_CHUNKS_MIN))
 
 
-def _point_indices(sweep, start: int, stop: int):
-    """Per axis, the index of each point's value (C order: the last axis varies fastest)."""
-    import numpy as np
-
-    flat = np.arange(start, stop)
-    if sweep.combine == "zip":
-        return [flat for _ in sweep.axes]
-    return list(np.unravel_index(flat, sweep.shape))
-
-
 def _axis_columns(sweep, start: int, stop: int) -> dict[str, Any]:
     """The swept values of points start..stop-1, one array (or list of names) per axis."""
     import numpy as np
 
     columns = {}
-    for axis, index in zip(sweep.axes, _point_indices(sweep, start, stop)):
+    for axis, index in zip(sweep.axes, _indices_of(sweep, np.arange(start, stop))):
         if all(isinstance(value, int) and not isinstance(value, bool) for value in axis.values):
             columns[axis.parameter] = np.asarray(axis.values, dtype=np.int64)[index]
         elif all(isinstance(value, (int, float)) for value in axis.values):
@@ -356,6 +346,7 @@ def _block_plan(entry, sweep, progress):
 
 
 def _indices_of(sweep, flat):
+    """Per axis, the index of each point's value (C order: the last axis varies fastest)."""
     import numpy as np
 
     if sweep.combine == "zip":
@@ -423,7 +414,7 @@ def _concat(tables):
     return table.sort_by("point")
 
 
-def _messages_from(table, partial: Path) -> dict:
+def _messages_from(partial: Path) -> dict:
     import pyarrow.parquet as pq
 
     messages: dict[str, str] = {}
@@ -589,7 +580,7 @@ def _finish(sweep, key: str, store: RunStore, partial: Path, metadata: dict, out
     except Exception as error:  # noqa: BLE001 - a reduction that cannot be made is reported, the table is kept
         result["reports"] = [{"problem": f"{type(error).__name__}: {error}"}]
         progress(f"warning: the reports could not be reduced ({type(error).__name__}: {error})")
-    _check_finite(result)
+    check_finite(result, "sweep")
     summary = {
         **summary_header("sweep", key, source),
         "warnings": _warnings(table, outcome.messages),
@@ -607,7 +598,7 @@ def _finish(sweep, key: str, store: RunStore, partial: Path, metadata: dict, out
             write_table(staged / f"{name}.parquet", columns, table_metadata)
         for name, text in outcome.extra.get("files", {}).items():
             atomic_write_text(staged / name, text)
-        summary["plots"] = _plot(staged, summary, progress)
+        summary["plots"] = draw_plots(SOLVERS["sweep"], staged, summary, progress)
         atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
         final = store.commit(staged, "sweep", key, replace=force)
     _remove_partial(partial)
@@ -657,25 +648,8 @@ def _warnings(table, messages: dict) -> list[dict]:
     return [{"bound": bound, "message": messages.get(bound, bound), "points": count} for bound, count in counts.items()]
 
 
-def _check_finite(value: Any) -> None:
-    if isinstance(value, float) and not math.isfinite(value):
-        raise SolverError("the sweep's summary holds a non-finite number; nothing was written")
-    if isinstance(value, dict):
-        for item in value.values():
-            _check_finite(item)
-    if isinstance(value, list):
-        for item in value:
-            _check_finite(item)
 
 
-def _plot(folder: Path, summary: dict, progress) -> list[str]:
-    try:
-        from afms_cli.plots.sweep import plot_run
-
-        return plot_run(folder, summary)
-    except Exception as error:  # noqa: BLE001 - plots are secondary to results
-        progress(f"warning: plots could not be drawn ({type(error).__name__}: {error})")
-        return []
 
 
 def _answer(store: RunStore, folder: Path, key: str, computed: int, cached: bool) -> RunResult:
@@ -709,8 +683,6 @@ def _ignored_sections(command: str) -> tuple[str, ...]:
     return SOLVERS[command].ignored_sections
 
 
-def _quiet(message: str) -> None:
-    return None
 
 
 class _NoBar:
@@ -723,7 +695,7 @@ class _NoBar:
 
 def _bar(total: int, initial: int, progress):
     """A tqdm bar on stderr (points done, rate, time left), or nothing when progress is quiet."""
-    if progress is _quiet:
+    if progress is quiet:
         return _NoBar()
     from tqdm import tqdm
 

@@ -274,7 +274,8 @@ def headline(problem: BeamProblem, values: dict) -> np.ndarray:
     return values["velocity"] if problem.dimensional else values["V_cs"]
 
 
-def _relative_change(new: np.ndarray, old: np.ndarray) -> float:
+def relative_change(new: np.ndarray, old: np.ndarray) -> float:
+    """max |new - old| / max |new|: how much a headline quantity changed (0 if new is all zero)."""
     scale = float(np.max(np.abs(new)))
     return float(np.max(np.abs(new - old)) / scale) if scale > 0 else 0.0
 
@@ -321,7 +322,7 @@ def choose_resolution(case: Beam1DCase, frequencies: np.ndarray, progress: Calla
         n_next = min(MAX_AUTO_MODES, n_modes + max(4, n_modes // 4))
         problem_next, basis_next = setup(n_next)
         following = headline(problem_next, response(problem_next, method, basis_next, frequencies))
-        change = _relative_change(following, current)
+        change = relative_change(following, current)
         progress(f"modes {n_modes} -> {n_next}: relative change {change:.2e}")
         n_modes, problem, basis, current = n_next, problem_next, basis_next, following
         if change <= numerics.rtol or n_modes >= MAX_AUTO_MODES:

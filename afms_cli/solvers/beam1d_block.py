@@ -21,6 +21,7 @@ from afms_cli.solvers.beam1d import (
     MAX_AUTO_MODES,
     MAX_MODES,
     SLOPE_BOUND,
+    relative_change,
 )
 
 #: The group fields a block may vary.
@@ -86,7 +87,7 @@ def plan_block(base_case, probe: dict[str, np.ndarray], rtol: float | None = Non
         n_quad = CLOSED_FORM_QUADRATURE if numerics.quadrature == "auto" else numerics.quadrature
         here = _motility(groups, "exact", None, n_quad)
         finer = _motility(groups, "exact", None, int(1.5 * n_quad))
-        return BlockPlan(base, "exact", None, n_quad, {"quadrature_rel_change": _change(finer, here)})
+        return BlockPlan(base, "exact", None, n_quad, {"quadrature_rel_change": relative_change(finer, here)})
 
     def quadrature_for(n: int) -> int:
         return cantilever.quadrature_points_for(n) if numerics.quadrature == "auto" else numerics.quadrature
@@ -105,19 +106,19 @@ def plan_block(base_case, probe: dict[str, np.ndarray], rtol: float | None = Non
         while True:
             n_next = min(MAX_AUTO_MODES, n + max(4, n // 4))
             following = _motility(groups, "modal", n_next, quadrature_for(n_next))
-            change = _change(following[valid], current[valid])
+            change = relative_change(following[valid], current[valid])
             n, current = n_next, following
             if change <= rtol or n >= MAX_AUTO_MODES:
                 break
     else:
         other = n + max(4, n // 4) if n + max(4, n // 4) <= MAX_MODES else n - max(4, n // 4)
-        change = _change(_motility(groups, "modal", other, quadrature_for(other))[valid], current[valid])
+        change = relative_change(_motility(groups, "modal", other, quadrature_for(other))[valid], current[valid])
     n_quad = quadrature_for(n)
     finer = _motility(groups, "modal", n, int(1.5 * n_quad))
     exact = _motility(groups, "exact", None, CLOSED_FORM_QUADRATURE)
     report = {"modal_rel_change": change, "modes_converged": bool(change <= rtol),
-              "quadrature_rel_change": _change(finer[valid], current[valid]),
-              "exact_rel_diff": _change(current[valid], exact[valid]),
+              "quadrature_rel_change": relative_change(finer[valid], current[valid]),
+              "exact_rel_diff": relative_change(current[valid], exact[valid]),
               "probe_points": int(groups["Sp"].size), "probe_points_judged": int(np.sum(valid)),
               "judged_on": f"probe points with slope amplitude <= {SLOPE_BOUND} rad (linear beam)"}
     return BlockPlan(base, "modal", n, n_quad, report)
@@ -141,13 +142,8 @@ def solve_block(plan: BlockPlan, columns: dict[str, np.ndarray]):
     warnings : dict with 'rows' (list of str or None, length m) and 'messages' (bound -> message)
     """
     groups = _groups(plan.base, columns)
-    m = groups["Sp"].size
-    V_cs, max_slope = np.empty(m), np.empty(m)
-    with np.errstate(all="ignore"):
-        for start in range(0, m, INNER_CHUNK):
-            part = {name: value[start : start + INNER_CHUNK] for name, value in groups.items()}
-            V_cs[start : start + INNER_CHUNK], max_slope[start : start + INNER_CHUNK] = _evaluate(
-                part, plan.method, plan.modes, plan.quadrature)
+    with np.errstate(all="ignore"):  # a non-finite point is reported below, not raised
+        V_cs, max_slope = _motility(groups, plan.method, plan.modes, plan.quadrature, with_slope=True)
     finite = np.isfinite(V_cs) & np.isfinite(max_slope)
     errors = [None if ok else "beam1d block produced a non-finite V_cs [" + ", ".join(
         f"{name}={groups[name][i]:g}" for name in GROUP_FIELDS) + "]" for i, ok in enumerate(finite)]
@@ -201,9 +197,3 @@ def _motility(groups, method, n_modes, n_quad, with_slope: bool = False):
 def _resonances_below(omega_ns: float) -> int:
     """How many resonances omega_ns = r_n^2 (Eq 3.49) lie below omega_ns."""
     return int(np.searchsorted(cantilever.clamped_free_roots(MAX_AUTO_MODES) ** 2, omega_ns))
-
-
-def _change(new: np.ndarray, old: np.ndarray) -> float:
-    """max |new - old| / max |new| (the beam1d measure of a relative change)."""
-    scale = float(np.max(np.abs(new)))
-    return float(np.max(np.abs(new - old)) / scale) if scale > 0 else 0.0
