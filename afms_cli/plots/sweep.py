@@ -8,7 +8,8 @@
   value of `lines`; with ``fit: power_law`` log-log axes and the fitted power law dashed, its slope in
   the legend (Fig 3-26: max V_cs against gamma, slope -1).
 * band (``report-<i>-band.png``): a result against x per line, the threshold as a horizontal line and
-  the widest band where the value reaches it shaded (Sec 3.7's satisfactory frequency band).
+  the widest band where the value reaches it shaded (Sec 3.7's satisfactory frequency band); with more
+  than MAX_CURVES lines, the band's edges along x against the line value instead.
 * optimisation (``optimisation-history.png``): best and mean objective per generation, when the run
   folder holds ``history.parquet``.
 
