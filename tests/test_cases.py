@@ -131,3 +131,9 @@ def test_yaml_errors_name_the_line(tmp_path):
     with pytest.raises(CaseError) as caught:
         load_case(path, Beam1DCase)
     assert "not valid YAML" in caught.value.lines()[0]
+
+
+def test_a_misspelt_required_key_is_one_line_with_the_right_name(initial_case):
+    raw = copy.deepcopy(initial_case)
+    raw["flagellum"]["lenght"] = raw["flagellum"].pop("length")
+    assert problems(raw) == ["flagellum.lenght: unknown key; did you mean 'length' (required, missing)?"]

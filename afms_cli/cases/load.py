@@ -194,6 +194,7 @@ def format_validation_error(error: ValidationError, prefix: str = "", model_cls=
         if message not in by_location[location]:
             by_location[location].append(message)
         inputs.setdefault(location, item.get("input"))
+    _pair_misspellings(by_location)
     lines = []
     for location, messages in by_location.items():
         lead = f"{location}: " if location else ""
@@ -202,6 +203,27 @@ def format_validation_error(error: ValidationError, prefix: str = "", model_cls=
         else:
             lines.append(f"{lead}invalid value {inputs[location]!r} ({'; or '.join(messages)})")
     return lines
+
+
+def _pair_misspellings(by_location: dict[str, list[str]]) -> None:
+    """A misspelt key gives 'unknown key' and, for the field it meant, 'missing': make it one line."""
+    import difflib
+
+    def split(location):
+        parent, _, leaf = location.rpartition(".")
+        return parent, leaf
+
+    missing = {location for location, messages in by_location.items() if messages == ["missing (required)"]}
+    for location, messages in list(by_location.items()):
+        if not messages or not messages[0].startswith("unknown key"):
+            continue
+        parent, leaf = split(location)
+        candidates = {split(m)[1]: m for m in missing if split(m)[0] == parent}
+        match = difflib.get_close_matches(leaf, list(candidates), n=1, cutoff=0.6)
+        if match:
+            by_location[location] = [f"unknown key; did you mean '{match[0]}' (required, missing)?"]
+            del by_location[candidates[match[0]]]
+            missing.discard(candidates[match[0]])
 
 
 def _set_path(mapping: dict, path: str, value: Any) -> None:
