@@ -1,0 +1,720 @@
+"""`afms bar2d`: the 2D bar-joint swimmer with corrected RFT (Chapter 4.3-4.5, Appendices B and C).
+
+Scaling (Appendix C). The solver works with the half-length of a bar l = L / (2N), the actuation frequency
+f and the fluid viscosity mu as units: lengths x / l, time t~ = f t (t~ counts actuation periods),
+forces F / (l^2 f mu), torques tau / (l^3 f mu), drag per length c / mu, head drag c_H / (l mu) and
+c_HR / (l^3 mu), joint springs and dampers k / (l^3 f mu) and d / (l^3 mu), flow u / (l f). In these
+units omega = 2 pi. The state is the reduced coordinates q = (x_0, y_0, theta_1..theta_N) of
+physics.bar_joint (or, with head_motion prescribed, its free part (x_0, theta_2..theta_N)); it starts
+straight at rest and is integrated by scipy's BDF or Radau with the analytic Jacobian
+A^-1 dr/dq of physics.bar_joint.residual_jacobian. numerics.formulation: full solves the (3N+3) system
+of Eq 4.38 (physics.bar_joint_full) at every step instead, with a finite-difference Jacobian: a
+slower, independent route for checking.
+
+Measured (Sec 4.5): the head's displacement over each period times f; V_ave is the displacement over
+the last `velocity_periods` periods times f / n, its direction `heading_deg`. The head amplitude y0a is
+the first-harmonic amplitude of the head's position across that direction over the last period, after
+removing the period's mean drift (a line through its two ends). With `target_y0a`, the harmonic head
+force is scaled (scipy.optimize.root_scalar, secant) until y0a matches; F_a is then the amplitude of
+that force. With head_motion prescribed, F_a is the first-harmonic amplitude of the y-force the head
+needs.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.linalg.lapack import dposv
+
+from afms_cli.cases.bar2d import Bar2DCase, is_harmonic, is_schedule
+from afms_cli.errors import SolverError
+from afms_cli.physics import bar_joint, bar_joint_full, crft
+from afms_cli.physics.drag import rft_drag_coefficients
+from afms_cli.solvers.base import PointResult, ValidityWarning
+
+#: Absolute tolerance relative to rtol (state in units of l and rad).
+ATOL_FACTOR = 1e-2
+#: Validity bounds (see the README).
+SLENDERNESS_BOUND = 0.1  # width / L for slender-body drag (Sec 3.4, 4.6)
+REYNOLDS_BOUND = 0.1  # rho_0 V L / mu
+HEAD_REYNOLDS_BOUND = 0.1  # Re of Eq 4.28 (Lamb's cylinder formula needs Re << 1)
+JOINT_ANGLE_BOUND = 0.3  # rad between neighbouring bars: more bars needed to resolve the bending
+#: Most LSODA steps between two trajectory samples.
+MAX_STEPS_PER_SAMPLE = 50_000
+#: Most F_a evaluations of a target_y0a solve.
+MAX_AMPLITUDE_SOLVES = 12
+
+
+@dataclass(frozen=True)
+class Scales:
+    """Units of Appendix C: l (m), f (Hz), mu (Pa s)."""
+
+    length: float
+    frequency: float
+    viscosity: float
+
+    @property
+    def force(self) -> float:
+        return self.length**2 * self.frequency * self.viscosity
+
+    @property
+    def torque(self) -> float:
+        return self.length**3 * self.frequency * self.viscosity
+
+    @property
+    def speed(self) -> float:
+        return self.length * self.frequency
+
+
+@dataclass(frozen=True)
+class Component:
+    """One actuation component in solver units: constant + cos/sin parts + schedule segments.
+
+    value(t~) = constant + cos_part cos(2 pi t~) + sin_part sin(2 pi t~) + schedule(t~) [x carrier].
+    """
+
+    constant: float = 0.0
+    cos_part: float = 0.0
+    sin_part: float = 0.0
+    segments: tuple = ()  # (start, stop, value_at_start, value_at_stop)
+    carrier_phase: float | None = None  # None: no carrier
+
+    def value(self, t: float, harmonic_scale: float = 1.0) -> float:
+        out = self.constant + harmonic_scale * (self.cos_part * math.cos(2 * math.pi * t)
+                                                + self.sin_part * math.sin(2 * math.pi * t))
+        for start, stop, first, last in self.segments:
+            if start <= t < stop:
+                level = first + (last - first) * (t - start) / (stop - start)
+                if self.carrier_phase is not None:
+                    level *= math.cos(2 * math.pi * t + self.carrier_phase)
+                out += level
+                break
+        return out
+
+    @property
+    def harmonic_amplitude(self) -> float:
+        return math.hypot(self.cos_part, self.sin_part)
+
+
+def _component(spec, scale: float) -> Component:
+    if is_harmonic(spec):
+        a = spec.amplitude / scale
+        return Component(cos_part=a * math.cos(math.radians(spec.phase)), sin_part=-a * math.sin(math.radians(spec.phase)))
+    if is_schedule(spec):
+        segments = []
+        for segment in spec.schedule:
+            start, stop = segment.periods
+            first, last = (segment.value, segment.value) if segment.value is not None else segment.ramp
+            segments.append((start, stop, first / scale, last / scale))
+        phase = math.radians(spec.phase) if spec.carrier == "harmonic" else None
+        return Component(segments=tuple(sorted(segments)), carrier_phase=phase)
+    return Component(constant=float(spec) / scale)
+
+
+@dataclass(frozen=True)
+class FlowField:
+    """Background flow in solver units: uniform + acoustic plane wave (Sec 4.8, Eq B.21/B.22).
+
+    A_acou = A d cos(2 pi t~ - k d.x + phase), u = dA/dt~ = -2 pi A d sin(2 pi t~ - k d.x + phase).
+    """
+
+    uniform: np.ndarray
+    amplitude: float = 0.0
+    direction: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0]))
+    wavenumber: float = 0.0
+    phase: float = 0.0
+
+    def sample(self, points: np.ndarray, t: float):
+        """u (P, 2) and its gradient du_a/dx_b (P, 2, 2) at points (P, 2)."""
+        u = np.broadcast_to(self.uniform, points.shape).copy()
+        gradient = np.zeros(points.shape + (2,))
+        if self.amplitude:
+            argument = 2 * np.pi * t - self.wavenumber * (points @ self.direction) + self.phase
+            u -= 2 * np.pi * self.amplitude * np.sin(argument)[:, None] * self.direction
+            outer = np.outer(self.direction, self.direction)
+            gradient += (2 * np.pi * self.amplitude * self.wavenumber * np.cos(argument))[:, None, None] * outer
+        return u, gradient
+
+    def at(self, q: np.ndarray, lever: np.ndarray, t: float) -> bar_joint.Flow:
+        mids = bar_joint.midpoints(q, lever)
+        u, gradient = self.sample(np.vstack([mids, q[None, :2]]), t)
+        return bar_joint.Flow(u[:-1], gradient[:-1], u[-1], gradient[-1])
+
+
+@dataclass(frozen=True)
+class Model:
+    """A bar2d case in solver units, and what makes its results dimensional."""
+
+    chain: bar_joint.BarChain
+    scales: Scales
+    force_x: Component
+    force_y: Component
+    torque: Component
+    flow: FlowField | None
+    prescribed: tuple | None  # (heave xi, pitch theta_a, phase) in solver units, or None
+    initial_angle: float
+    widths: np.ndarray  # m
+    second_moments: np.ndarray  # m^4
+    modulus: float  # E / (f mu)
+    material_viscosity: float  # eta / mu
+    bar_moments: np.ndarray  # I_i / l^4
+    c_par: np.ndarray  # Pa s
+    c_perp: np.ndarray
+    K: np.ndarray | None
+    head_reynolds: float | None
+    breakpoints: tuple
+
+    @property
+    def bars(self) -> int:
+        return self.chain.bars
+
+    def force(self, t: float, harmonic_scale: float = 1.0) -> np.ndarray:
+        return np.array([self.force_x.value(t, harmonic_scale), self.force_y.value(t, harmonic_scale),
+                         self.torque.value(t, harmonic_scale)])
+
+
+def drag_coefficients(case: Bar2DCase, widths: np.ndarray):
+    """c_par, c_perp per bar (Pa s) and the K per bar (None unless CRFT)."""
+    drag, fluid, flagellum = case.drag, case.fluid, case.flagellum
+    bars = widths.size
+    if drag.model == "crft":
+        K = np.broadcast_to(np.asarray(drag.K, float), (bars,)).copy()
+        c_par, c_perp = crft.crft_drag_coefficients(fluid.viscosity, flagellum.length, widths, K)  # Eq 4.12/4.20
+        return np.asarray(c_par, float), np.asarray(c_perp, float), K
+    if drag.model == "rft":
+        c_par, c_perp = rft_drag_coefficients(fluid.viscosity, flagellum.length, widths)  # Eq 3.20/3.21
+        return np.asarray(c_par, float), np.asarray(c_perp, float), None
+    c_par = np.broadcast_to(np.asarray(drag.c_par, float), (bars,)).copy()
+    c_perp = np.broadcast_to(np.asarray(drag.c_perp, float), (bars,)).copy()
+    return c_par, c_perp, None
+
+
+def head_drag(case: Bar2DCase) -> tuple[float, float, float | None]:
+    """c_H (N s/m), c_HR (N m s) and the head Reynolds number of Eq 4.28 (cylinder only)."""
+    head, mu = case.head, case.fluid.viscosity
+    if head.shape == "none":
+        return 0.0, 0.0, None
+    if head.shape == "sphere":
+        c_H = crft.sphere_head_drag(mu, head.radius)  # Eq 4.40
+        c_HR = crft.sphere_head_rotational_drag(mu, head.radius)
+        reynolds = None
+    else:
+        depth = head.depth if head.depth is not None else case.flagellum.depth
+        c_H, reynolds = crft.cylinder_head_drag(mu, head.radius, depth, case.fluid.density, head.reynolds_speed)  # Eq 4.28
+        c_HR = crft.cylinder_head_rotational_drag(mu, head.radius, depth)  # Eq 4.29
+    if head.rotational_drag == "none":
+        c_HR = 0.0
+    return float(c_H), float(c_HR), reynolds
+
+
+def build_model(case: Bar2DCase) -> Model:
+    """The case in the units of Appendix C."""
+    flagellum, material, bars = case.flagellum, case.material, case.numerics.bars
+    l = flagellum.length / (2 * bars)
+    scales = Scales(l, case.actuation.frequency, case.fluid.viscosity)
+    mu, f = scales.viscosity, scales.frequency
+    widths = crft.bar_widths(flagellum.width, flagellum.taper, flagellum.taper_power, bars)  # Eq 4.39
+    I = crft.second_moment(flagellum.section, widths, flagellum.depth, flagellum.second_moment)
+    joint_I = 0.5 * (I[:-1] + I[1:])  # Eq 4.35, the mean of neighbouring bars
+    c_par, c_perp, K = drag_coefficients(case, widths)
+    c_H, c_HR, reynolds = head_drag(case)
+    chain = bar_joint.BarChain(
+        half_length=1.0, head_radius=case.head.radius / l,
+        c_par=c_par / mu, c_perp=c_perp / mu,
+        head_drag=c_H / (l * mu), head_rotational_drag=c_HR / (l**3 * mu),
+        stiffness=material.youngs_modulus * joint_I / (2 * l) / scales.torque,  # Eq 4.35, E I / (2l)
+        damping=material.viscosity * joint_I / (2 * l) / (l**3 * mu),  # Eq 4.35, eta I / (2l)
+    )
+    actuation = case.actuation
+    flow = None
+    if case.flow is not None:
+        spec = case.flow
+        acoustic = spec.acoustic
+        flow = FlowField(
+            uniform=np.array([spec.velocity_x, spec.velocity_y]) / scales.speed,
+            amplitude=(acoustic.amplitude / l) if acoustic else 0.0,
+            direction=np.array([math.cos(math.radians(acoustic.angle)), math.sin(math.radians(acoustic.angle))]) if acoustic
+            else np.array([1.0, 0.0]),
+            wavenumber=(2 * math.pi * l / acoustic.wavelength) if acoustic and acoustic.wavelength else 0.0,
+            phase=math.radians(acoustic.phase) if acoustic else 0.0,
+        )
+    prescribed = None
+    if actuation.head_motion is not None:
+        motion = actuation.head_motion
+        prescribed = (motion.y0a / l, motion.theta0a, math.radians(motion.phi_h))
+    components = (actuation.force_x, actuation.force_y, actuation.torque)
+    breakpoints = sorted({t for c in components if is_schedule(c) for s in c.schedule for t in s.periods})
+    return Model(
+        chain=chain, scales=scales,
+        force_x=_component(actuation.force_x, scales.force), force_y=_component(actuation.force_y, scales.force),
+        torque=_component(actuation.torque, scales.torque), flow=flow, prescribed=prescribed,
+        initial_angle=math.radians(case.initial.angle), widths=widths, second_moments=I,
+        modulus=material.youngs_modulus / (f * mu), material_viscosity=material.viscosity / mu, bar_moments=I / l**4, c_par=c_par, c_perp=c_perp, K=K,
+        head_reynolds=reynolds, breakpoints=tuple(t for t in breakpoints if 0 < t < case.numerics.periods),
+    )
+
+
+def _solve_spd(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve with A symmetric positive definite (LAPACK dposv, Cholesky); LinAlgError if it is not."""
+    _, solution, info = dposv(matrix, rhs)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"the resistance matrix is not positive definite (dposv info {info})")
+    return solution
+
+
+class Dynamics:
+    """Right-hand side and Jacobian of the integration, with the last assembly reused by the Jacobian."""
+
+    def __init__(self, model: Model, formulation: str = "reduced", harmonic_scale: float = 1.0):
+        self.model, self.chain = model, model.chain
+        self.harmonic_scale = harmonic_scale
+        self.formulation = formulation
+        self.prepared = bar_joint.prepare(self.chain)
+        self.lever = self.prepared.lever
+        n = self.chain.bars + 2
+        if model.prescribed is None:
+            self.free = np.arange(n)
+            self.fixed = np.array([], int)
+        else:
+            self.free = np.concatenate([[0], np.arange(3, n)])
+            self.fixed = np.array([1, 2])
+        self._last = None
+
+    # prescribed head motion (Eq 3.18 at the root): y_root = xi sin 2 pi t, theta_1 = theta_0 + theta_a sin(2 pi t + phi)
+    def prescribed_state(self, t: float):
+        xi, theta_a, phase = self.model.prescribed
+        w = 2 * math.pi
+        theta = self.model.initial_angle + theta_a * math.sin(w * t + phase)
+        theta_dot = theta_a * w * math.cos(w * t + phase)
+        R = self.chain.head_radius
+        y0 = xi * math.sin(w * t) - R * math.sin(theta)
+        y0_dot = xi * w * math.cos(w * t) - R * math.cos(theta) * theta_dot
+        return np.array([y0, theta]), np.array([y0_dot, theta_dot])
+
+    def full_state(self, t: float, y: np.ndarray) -> np.ndarray:
+        if self.model.prescribed is None:
+            return y
+        q = np.empty(self.chain.bars + 2)
+        q[self.free] = y
+        q[self.fixed] = self.prescribed_state(t)[0]
+        return q
+
+    def initial(self) -> np.ndarray:
+        q = bar_joint.straight_state(self.chain.bars, self.model.initial_angle)
+        if self.model.prescribed is not None:
+            fixed, _ = self.prescribed_state(0.0)
+            q[self.fixed] = fixed
+            q[3:] = fixed[1]
+        return q[self.free]
+
+    def _assemble(self, t: float, q: np.ndarray):
+        force = self.model.force(t, self.harmonic_scale)
+        flow = self.model.flow.at(q, self.lever, t) if self.model.flow is not None else None
+        return bar_joint.assemble(self.prepared, q, force, flow), flow
+
+    def solve_rates(self, t: float, q: np.ndarray):
+        """Full q_dot at (t, q) and the assembly it came from."""
+        system, flow = self._assemble(t, q)
+        if self.model.prescribed is None:
+            q_dot = _solve_spd(system.matrix, system.rhs)
+        else:
+            _, fixed_rates = self.prescribed_state(t)
+            A, f, p = system.matrix, self.free, self.fixed
+            q_dot = np.empty_like(q)
+            q_dot[p] = fixed_rates
+            q_dot[f] = _solve_spd(A[np.ix_(f, f)], system.rhs[f] - A[np.ix_(f, p)] @ fixed_rates)
+        return q_dot, system, flow
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        q = self.full_state(t, y)
+        if self.formulation == "full":
+            return self._full_rates(t, q)[self.free]
+        q_dot, system, flow = self.solve_rates(t, q)
+        self._last = (t, y.copy(), q, q_dot, system, flow)
+        return q_dot[self.free]
+
+    def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
+        last = self._last
+        if last is not None and last[0] == t and np.array_equal(last[1], y):
+            _, _, q, q_dot, system, flow = last
+        else:
+            q = self.full_state(t, y)
+            q_dot, system, flow = self.solve_rates(t, q)
+        dr = bar_joint.residual_jacobian(self.prepared, q, q_dot, flow)
+        if self.model.prescribed is None:
+            return _solve_spd(system.matrix, dr)
+        f = self.free
+        return _solve_spd(system.matrix[np.ix_(f, f)], dr[np.ix_(f, f)])
+
+    def _full_rates(self, t: float, q: np.ndarray) -> np.ndarray:
+        """q_dot from the (3N+3) system of Eq 4.38 (the checking route)."""
+        chain, model = self.chain, self.model
+        mids = bar_joint.midpoints(q, self.lever)
+        force = model.force(t, self.harmonic_scale)
+        flow = model.flow.at(q, self.lever, t) if model.flow is not None else None
+        matrix, rhs = bar_joint_full.full_system(
+            mids[:, 0], mids[:, 1], q[2:], q[0], q[1], chain.half_length, chain.head_radius,
+            chain.c_par, chain.c_perp, chain.head_drag, chain.head_rotational_drag,
+            model.modulus, model.material_viscosity, model.bar_moments, force[0], force[1], force[2],
+            bar_flow=None if flow is None else flow.bars, head_flow=None if flow is None else flow.head)
+        if model.prescribed is None:
+            X_dot = np.linalg.solve(matrix, rhs)
+            return np.concatenate([X_dot[:2], X_dot[2::3][1:]])
+        raise SolverError("numerics.formulation full supports a head force, not a prescribed head motion")
+
+
+@dataclass
+class Integration:
+    """A finished integration: samples of the full state, and the integrator's work."""
+
+    t: np.ndarray  # periods, shape (S,)
+    q: np.ndarray  # shape (S, N+2), solver units
+    nfev: int
+    njev: int
+    nlu: int
+    harmonic_scale: float
+
+
+def integrate(model: Model, case: Bar2DCase, harmonic_scale: float = 1.0) -> Integration:
+    """Integrate from rest over numerics.periods, splitting at the schedule's corners.
+
+    LSODA is ODEPACK's (scipy.integrate.odeint: Fortran steps, Python only for the right-hand side and
+    the Jacobian); BDF and Radau are scipy.integrate.solve_ivp's.
+
+    Raises
+    ------
+    SolverError
+        If the integrator fails or the state stops being finite, with the time and period.
+    """
+    numerics = case.numerics
+    dynamics = Dynamics(model, numerics.formulation, harmonic_scale)
+    samples = numerics.samples_per_period
+    t_all = np.arange(numerics.periods * samples + 1) / samples
+    edges = [0.0, *model.breakpoints, float(numerics.periods)]
+    jacobian = dynamics.jacobian if numerics.formulation == "reduced" else None
+    y = dynamics.initial()
+    times, states = [np.array([0.0])], [y[None, :]]
+    nfev = njev = nlu = 0
+    for start, stop in zip(edges[:-1], edges[1:]):
+        inside = t_all[(t_all > start) & (t_all < stop)]
+        t_out = np.concatenate([[start], inside, [stop]])
+        piece, work = _integrate_piece(dynamics, jacobian, numerics, t_out, y)
+        nfev, njev, nlu = nfev + work[0], njev + work[1], nlu + work[2]
+        y = piece[-1]
+        keep = np.isin(t_out[1:], t_all)
+        times.append(t_out[1:][keep])
+        states.append(piece[1:][keep])
+    t = np.concatenate(times)
+    free = np.concatenate(states)
+    q = np.array([dynamics.full_state(ti, yi) for ti, yi in zip(t, free)]) if model.prescribed is not None else free
+    return Integration(t, q, nfev, njev, nlu, harmonic_scale)
+
+
+def _integrate_piece(dynamics: "Dynamics", jacobian, numerics, t_out: np.ndarray, y0: np.ndarray):
+    """States at t_out (first row y0) and (nfev, njev, nlu) of one smooth piece of the actuation."""
+    rtol, atol = numerics.rtol, numerics.rtol * ATOL_FACTOR
+    period = lambda t: f"t = {t / dynamics.model.scales.frequency:.4g} s (period {int(t) + 1} of {numerics.periods})"  # noqa: E731
+    if numerics.method == "LSODA":
+        from scipy.integrate import odeint
+
+        with _fortran_output() as messages:
+            states, info = odeint(dynamics.rhs, y0, t_out, Dfun=jacobian, tfirst=True, rtol=rtol, atol=atol,
+                                  full_output=True, mxstep=MAX_STEPS_PER_SAMPLE, printmessg=False)
+        if info["message"] != "Integration successful." or not np.all(np.isfinite(states)):
+            reached = float(info["tcur"][-1]) if np.size(info["tcur"]) else float(t_out[0])
+            detail = " ".join(messages().split())[:300]
+            raise SolverError(f"bar2d integration (LSODA) failed at {period(reached)}: {info['message']}"
+                              + (f" ({detail})" if detail else ""))
+        used = int(info["nfe"][-1]), int(info["nje"][-1])
+        return states, (used[0], used[1], used[1])
+    solution = solve_ivp(dynamics.rhs, (t_out[0], t_out[-1]), y0, method=numerics.method, t_eval=t_out,
+                         rtol=rtol, atol=atol, jac=jacobian)
+    if solution.status != 0 or not np.all(np.isfinite(solution.y)):
+        reached = float(solution.t[-1]) if solution.t.size else float(t_out[0])
+        raise SolverError(f"bar2d integration ({numerics.method}) failed at {period(reached)}: {solution.message}")
+    return solution.y.T, (solution.nfev, solution.njev, solution.nlu)
+
+
+@contextlib.contextmanager
+def _fortran_output():
+    """Capture what ODEPACK writes on file descriptor 1, so that it never reaches --json's stdout.
+
+    Yields a callable returning the captured text (read after the block).
+    """
+    sys.stdout.flush()
+    saved = os.dup(1)
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        os.dup2(sink.fileno(), 1)
+        captured: list[str] = []
+        try:
+            yield lambda: captured[0] if captured else ""
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+            sink.seek(0)
+            captured.append(sink.read().decode(errors="replace"))
+
+
+def first_harmonic(signal: np.ndarray, t: np.ndarray) -> tuple[float, float]:
+    """Amplitude and phase of the first harmonic of one period of uniform samples (both ends included).
+
+    The period's drift is removed first: the line through its two ends.
+    """
+    detrended = signal - (signal[0] + (signal[-1] - signal[0]) * (t - t[0]) / (t[-1] - t[0]))
+    values, times = detrended[:-1], t[:-1]
+    c = 2.0 * np.mean(values * np.cos(2 * np.pi * times))
+    s = 2.0 * np.mean(values * np.sin(2 * np.pi * times))
+    return float(math.hypot(c, s)), float(math.atan2(-s, c))
+
+
+@dataclass(frozen=True)
+class Motion:
+    """What a trajectory measures (Sec 4.5)."""
+
+    V_ave: float  # m/s
+    heading: float  # rad, direction of the displacement over the window
+    y0a: float  # m
+    per_period: dict
+    settled: bool
+    spread: float
+
+
+def measure(model: Model, case: Bar2DCase, run: Integration) -> Motion:
+    """V_ave, heading, y0a and the per-period speeds of an integration (see the module docstring)."""
+    samples, periods, window = case.numerics.samples_per_period, case.numerics.periods, case.numerics.velocity_periods
+    l, f = model.scales.length, model.scales.frequency
+    head = run.q[:, :2] * l
+    at_periods = head[::samples]
+    steps = np.diff(at_periods, axis=0)
+    speeds = np.hypot(steps[:, 0], steps[:, 1]) * f
+    displacement = at_periods[-1] - at_periods[-1 - window]
+    V_ave = float(np.hypot(*displacement) * f / window)
+    heading = float(math.atan2(displacement[1], displacement[0]))
+    across = np.array([-math.sin(heading), math.cos(heading)])
+    last = slice(len(run.t) - samples - 1, len(run.t))
+    y0a, _ = first_harmonic(head[last] @ across, run.t[last])
+    recent = speeds[-window:]
+    spread = float((recent.max() - recent.min()) / recent.mean()) if window > 1 and recent.mean() > 0 else 0.0
+    settled = window > 1 and spread <= case.numerics.settle_rtol
+    per_period = {
+        "period": np.arange(1, periods + 1),
+        "V_um_s": speeds * 1e6,
+        "dx_um": steps[:, 0] * 1e6,
+        "dy_um": steps[:, 1] * 1e6,
+        "heading_deg": np.degrees(np.arctan2(steps[:, 1], steps[:, 0])),
+    }
+    return Motion(V_ave, heading, float(y0a), per_period, bool(settled), spread)
+
+
+def head_force_needed(model: Model, case: Bar2DCase, run: Integration) -> float:
+    """First-harmonic amplitude (N) of the y-force a prescribed head motion needs, over the last period."""
+    dynamics = Dynamics(model)
+    samples = case.numerics.samples_per_period
+    rows = range(len(run.t) - samples - 1, len(run.t))
+    force = []
+    for i in rows:
+        t, q = run.t[i], run.q[i]
+        q_dot, system, _ = dynamics.solve_rates(t, q)
+        residual = system.rhs - system.matrix @ q_dot  # the generalised force the prescribed coordinates lack
+        force.append(-residual[1])
+    amplitude, _ = first_harmonic(np.asarray(force), run.t[list(rows)])
+    return amplitude * model.scales.force
+
+
+def solve_amplitude(model: Model, case: Bar2DCase, progress: Callable[[str], None]):
+    """Scale the harmonic head force until y0a = target_y0a (secant, scipy.optimize.root_scalar).
+
+    Returns
+    -------
+    run : Integration, motion : Motion, solves : int
+    """
+    from scipy.optimize import root_scalar
+
+    target = case.actuation.target_y0a
+    cache: dict[float, tuple] = {}
+
+    def evaluate(scale: float):
+        if scale not in cache:
+            run = integrate(model, case, scale)
+            cache[scale] = (run, measure(model, case, run))
+            progress(f"bar2d: F_a x {scale:.6g}: y0a = {cache[scale][1].y0a * 1e6:.6g} um")
+        return cache[scale]
+
+    def mismatch(scale: float) -> float:
+        return evaluate(scale)[1].y0a / target - 1.0
+
+    first = evaluate(1.0)[1].y0a
+    if not first > 0:
+        raise SolverError("bar2d: the harmonic head force moves the head by 0; cannot solve for target_y0a")
+    second = target / first
+    result = root_scalar(mismatch, method="secant", x0=1.0, x1=second, rtol=case.numerics.target_rtol / 10,
+                         maxiter=MAX_AMPLITUDE_SOLVES)
+    best = min(cache, key=lambda scale: abs(cache[scale][1].y0a / target - 1.0))
+    error = abs(cache[best][1].y0a / target - 1.0)
+    if error > case.numerics.target_rtol:
+        raise SolverError(f"bar2d: y0a = {case.actuation.target_y0a * 1e6:g} um not reached: best "
+                          f"{cache[best][1].y0a * 1e6:.6g} um after {len(cache)} solves ({result.flag})")
+    run, motion = cache[best]
+    return run, motion, len(cache)
+
+
+def describe(case: Bar2DCase) -> str:
+    """A one-line description of a case's parameters, for error messages."""
+    fl, m, d = case.flagellum, case.material, case.drag
+    drag = f"crft K={d.K}" if d.model == "crft" else d.model
+    return (f"N={case.numerics.bars}, L={fl.length:g} m, W_y0={fl.width:g} m, lambda={fl.taper:g}, "
+            f"head={case.head.shape} R_H={case.head.radius:g} m, E={m.youngs_modulus:g} Pa, eta={m.viscosity:g} Pa s, "
+            f"mu={case.fluid.viscosity:g} Pa s, f={case.actuation.frequency:g} Hz, drag {drag}")
+
+
+def solve_point(case: Bar2DCase, progress: Callable[[str], None] = lambda message: None) -> PointResult:
+    """Solve one validated bar2d case.
+
+    Returns
+    -------
+    PointResult
+        summary: V_ave_um_s, y0a_um, F_a_N, heading_deg, periods, nfev, ... (see the README);
+        tables: 'trajectory', 'periods', 'centreline', 'bars'.
+
+    Raises
+    ------
+    SolverError
+        If the integration fails or blows up (naming the time, the period and the case).
+    """
+    try:
+        return _solve_point(case, progress)
+    except SolverError as error:
+        raise SolverError(f"{error} [{describe(case)}]") from error
+    except (np.linalg.LinAlgError, FloatingPointError, ValueError, ZeroDivisionError) as error:
+        raise SolverError(f"bar2d failed ({type(error).__name__}: {error}) [{describe(case)}]") from error
+
+
+def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResult:
+    model = build_model(case)
+    solves = 1
+    if case.actuation.target_y0a is not None:
+        run, motion, solves = solve_amplitude(model, case, progress)
+    else:
+        run = integrate(model, case)
+        motion = measure(model, case, run)
+    l, f = model.scales.length, model.scales.frequency
+    if model.prescribed is not None:
+        F_a = head_force_needed(model, case, run)
+    else:
+        F_a = math.hypot(model.force_x.harmonic_amplitude, model.force_y.harmonic_amplitude) * run.harmonic_scale
+        F_a *= model.scales.force
+    samples, bars = case.numerics.samples_per_period, model.bars
+    tables = {
+        "trajectory": _trajectory_table(model, run),
+        "periods": motion.per_period,
+        "centreline": _centreline_table(model, case, run),
+        "bars": _bars_table(model),
+    }
+    last = run.q[-samples - 1:]
+    tip = np.array([bar_joint.nodes(q, 1.0, model.chain.head_radius)[-1] for q in last])
+    body = tip.mean(axis=0) - last[:, :2].mean(axis=0)
+    summary = {
+        "V_ave_um_s": motion.V_ave * 1e6,
+        "heading_deg": math.degrees(motion.heading),
+        "body_angle_deg": math.degrees(math.atan2(-body[1], -body[0])),  # tip -> head
+        "y0a_um": motion.y0a * 1e6,
+        "F_a_N": F_a,
+        "periods": case.numerics.periods,
+        "velocity_periods": case.numerics.velocity_periods,
+        "settled": motion.settled,
+        "period_spread": motion.spread,
+        "bars": bars,
+        "nfev": run.nfev,
+        "njev": run.njev,
+        "amplitude_solves": solves,
+        "beta": case.fluid.viscosity * f / case.material.youngs_modulus,  # Sec 4.6, mu f / E
+        "drag": _drag_summary(case, model),
+    }
+    if case.numerics.method != "LSODA":
+        summary["nlu"] = run.nlu
+    if model.head_reynolds is not None:
+        summary["head_reynolds"] = model.head_reynolds
+    for key, value in summary.items():
+        if isinstance(value, float) and not math.isfinite(value):
+            raise SolverError(f"bar2d produced a non-finite {key}")
+    del l
+    return PointResult(summary=summary, tables=tables, warnings=_validity(case, model, run, motion))
+
+
+def _drag_summary(case: Bar2DCase, model: Model) -> dict:
+    out = {"model": case.drag.model, "c_par_root_Pa_s": float(model.c_par[0]), "c_perp_root_Pa_s": float(model.c_perp[0]),
+           "c_H_N_s_per_m": model.chain.head_drag * model.scales.length * model.scales.viscosity}
+    if model.K is not None:
+        out["K"] = [float(k) for k in model.K] if case.drag.K is not None and isinstance(case.drag.K, list) else float(model.K[0])
+    if case.flagellum.section == "rectangular":
+        out["second_moment"] = case.flagellum.second_moment
+    return out
+
+
+def _trajectory_table(model: Model, run: Integration) -> dict:
+    l, f = model.scales.length, model.scales.frequency
+    table = {"t_s": run.t / f, "period": run.t, "x_um": run.q[:, 0] * l * 1e6, "y_um": run.q[:, 1] * l * 1e6}
+    width = len(str(model.bars))
+    for i in range(model.bars):
+        table[f"theta_{i + 1:0{width}d}_rad"] = run.q[:, 2 + i]
+    return table
+
+
+def _centreline_table(model: Model, case: Bar2DCase, run: Integration) -> dict:
+    """Joints of the centreline at equally spaced instants of the last period (the insets of Figs 4-14 to 4-19)."""
+    samples, count = case.numerics.samples_per_period, case.outputs.centreline_instants
+    l, f = model.scales.length, model.scales.frequency
+    start = len(run.t) - samples - 1
+    rows = start + np.round(np.arange(count) * samples / count).astype(int)
+    columns: dict[str, list] = {"instant": [], "t_s": [], "node": [], "x_um": [], "y_um": []}
+    for k, row in enumerate(rows):
+        points = bar_joint.nodes(run.q[row], 1.0, model.chain.head_radius) * l * 1e6
+        n = points.shape[0]
+        columns["instant"].extend([k] * n)
+        columns["t_s"].extend([run.t[row] / f] * n)
+        columns["node"].extend(range(n))
+        columns["x_um"].extend(points[:, 0])
+        columns["y_um"].extend(points[:, 1])
+    return {key: np.asarray(value) for key, value in columns.items()}
+
+
+def _bars_table(model: Model) -> dict:
+    table = {"bar": np.arange(1, model.bars + 1), "width_um": model.widths * 1e6,
+             "second_moment_m4": model.second_moments, "c_par_Pa_s": model.c_par, "c_perp_Pa_s": model.c_perp}
+    if model.K is not None:
+        table["K"] = model.K
+    return table
+
+
+def _validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) -> list[ValidityWarning]:
+    warnings = []
+    fl, fluid = case.flagellum, case.fluid
+    slenderness = fl.width / fl.length
+    if slenderness > SLENDERNESS_BOUND * (1 + 1e-9):
+        warnings.append(ValidityWarning("rft_slenderness", f"W_y0/L = {slenderness:.3g} exceeds {SLENDERNESS_BOUND}: "
+                                        "slender-body drag (Eq 3.20/3.21, 4.12/4.20) assumes a slender flagellum"))
+    reynolds = fluid.density * motion.V_ave * fl.length / fluid.viscosity
+    if reynolds > REYNOLDS_BOUND:
+        warnings.append(ValidityWarning("reynolds", f"swimming Reynolds number rho0 V L / mu = {reynolds:.3g} exceeds "
+                                        f"{REYNOLDS_BOUND}: RFT assumes Stokes flow"))
+    if model.head_reynolds is not None and model.head_reynolds > HEAD_REYNOLDS_BOUND:
+        warnings.append(ValidityWarning("head_reynolds", f"head Reynolds number {model.head_reynolds:.3g} of Eq 4.28 "
+                                        f"exceeds {HEAD_REYNOLDS_BOUND}: Lamb's cylinder drag needs Re << 1"))
+    joint_angles = np.abs(np.diff(run.q[:, 2:], axis=1))
+    largest = float(joint_angles.max()) if joint_angles.size else 0.0
+    if largest > JOINT_ANGLE_BOUND:
+        warnings.append(ValidityWarning("bar_resolution", f"neighbouring bars turn by up to {largest:.3g} rad "
+                                        f"(> {JOINT_ANGLE_BOUND}): use more bars to resolve the bending"))
+    if case.numerics.velocity_periods > 1 and not motion.settled:
+        warnings.append(ValidityWarning("unsettled", f"the per-period speed still varies by {motion.spread:.3g} "
+                                        f"(> {case.numerics.settle_rtol:g}) over the last {case.numerics.velocity_periods} "
+                                        "periods: integrate more periods"))
+    return warnings
