@@ -2,7 +2,7 @@
 PYTHON ?= python3
 AFMS ?= afms
 
-.PHONY: install test test-slow chapter3 reproduce3 bench clean-runs
+.PHONY: install test test-slow chapter3 reproduce3 chapter4 reproduce4 bench clean-runs
 
 install:
 	$(PYTHON) -m pip install -e '.[test]'
@@ -53,6 +53,17 @@ chapter3:
 reproduce3: chapter3
 	$(PYTHON) reproduction/chapter3.py
 	$(PYTHON) reproduction/chapter3_sweeps.py
+
+# Chapter 4 (grows with issues #5 and #6): the bar-joint model's case files and the Fig 4-7 N study.
+chapter4:
+	$(AFMS) bar2d configs/fig4-2.yaml
+	$(AFMS) bar2d configs/fig4-3.yaml
+	$(AFMS) bar2d configs/sec4-5.yaml
+	$(AFMS) sweep configs/fig4-7.yaml
+
+# Prints each Chapter 4 number of the thesis beside ours (the table kept in REPRODUCTION.md).
+reproduce4: chapter4
+	$(PYTHON) reproduction/chapter4.py
 
 bench:
 	$(PYTHON) benchmarks/bench_beam1d_band.py

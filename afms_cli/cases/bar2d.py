@@ -175,14 +175,14 @@ def _component_type(kind: str, unit: str, name: str):
 
     def kind_of(value: Any) -> str:
         if isinstance(value, dict):
-            return "schedule" if "schedule" in value else "harmonic"
+            return "scheduled" if "schedule" in value else "harmonic"
         if isinstance(value, Schedule):
-            return "schedule"
+            return "scheduled"
         return "harmonic" if isinstance(value, Harmonic) else "constant"
 
     return Annotated[
         Union[Annotated[value_type, Tag("constant")], Annotated[Harmonic, Tag("harmonic")],
-              Annotated[Schedule, Tag("schedule")]],
+              Annotated[Schedule, Tag("scheduled")]],
         Discriminator(kind_of),
     ]
 

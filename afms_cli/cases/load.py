@@ -157,7 +157,7 @@ def _type_tags() -> set[str]:
         cls = stack.pop()
         names.add(cls.__name__)
         stack.extend(cls.__subclasses__())
-    return names | {"coefficients", "prescribed"}
+    return names | {"coefficients", "prescribed", "constant", "harmonic", "scheduled"}
 
 
 _TYPE_TOKEN = re.compile(r"^(int|float|str|bool|none|literal\[.*\]|function-.*|list\[.*\]|dict\[.*\]|union\[.*\])$")

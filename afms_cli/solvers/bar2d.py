@@ -27,6 +27,7 @@ import math
 import os
 import sys
 import tempfile
+import warnings
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -287,6 +288,7 @@ class Dynamics:
             self.free = np.concatenate([[0], np.arange(3, n)])
             self.fixed = np.array([1, 2])
         self._last = None
+        self.latest_time: float | None = None  # the latest time the integrator evaluated (for failures)
 
     # prescribed head motion (Eq 3.18 at the root): y_root = xi sin 2 pi t, theta_1 = theta_0 + theta_a sin(2 pi t + phi)
     def prescribed_state(self, t: float):
@@ -334,6 +336,7 @@ class Dynamics:
         return q_dot, system, flow
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        self.latest_time = t if self.latest_time is None else max(self.latest_time, t)
         q = self.full_state(t, y)
         if self.formulation == "full":
             return self._full_rates(t, q)[self.free]
@@ -418,18 +421,19 @@ def integrate(model: Model, case: Bar2DCase, harmonic_scale: float = 1.0) -> Int
     return Integration(t, q, nfev, njev, nlu, harmonic_scale)
 
 
-def _integrate_piece(dynamics: "Dynamics", jacobian, numerics, t_out: np.ndarray, y0: np.ndarray):
+def _integrate_piece(dynamics: Dynamics, jacobian, numerics, t_out: np.ndarray, y0: np.ndarray):
     """States at t_out (first row y0) and (nfev, njev, nlu) of one smooth piece of the actuation."""
     rtol, atol = numerics.rtol, numerics.rtol * ATOL_FACTOR
-    period = lambda t: f"t = {t / dynamics.model.scales.frequency:.4g} s (period {int(t) + 1} of {numerics.periods})"  # noqa: E731
+    period = lambda t: f"t = {t / dynamics.model.scales.frequency:.4g} s (period {int(t) + 1} of {numerics.periods})"
     if numerics.method == "LSODA":
         from scipy.integrate import odeint
 
-        with _fortran_output() as messages:
+        with _fortran_output() as messages, warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # ODEintWarning: the failure is raised below with the case named
             states, info = odeint(dynamics.rhs, y0, t_out, Dfun=jacobian, tfirst=True, rtol=rtol, atol=atol,
                                   full_output=True, mxstep=MAX_STEPS_PER_SAMPLE, printmessg=False)
         if info["message"] != "Integration successful." or not np.all(np.isfinite(states)):
-            reached = float(info["tcur"][-1]) if np.size(info["tcur"]) else float(t_out[0])
+            reached = dynamics.latest_time if dynamics.latest_time is not None else float(t_out[0])
             detail = " ".join(messages().split())[:300]
             raise SolverError(f"bar2d integration (LSODA) failed at {period(reached)}: {info['message']}"
                               + (f" ({detail})" if detail else ""))
@@ -501,9 +505,9 @@ def measure(model: Model, case: Bar2DCase, run: Integration) -> Motion:
     across = np.array([-math.sin(heading), math.cos(heading)])
     last = slice(len(run.t) - samples - 1, len(run.t))
     y0a, _ = first_harmonic(head[last] @ across, run.t[last])
-    recent = speeds[-window:]
-    spread = float((recent.max() - recent.min()) / recent.mean()) if window > 1 and recent.mean() > 0 else 0.0
-    settled = window > 1 and spread <= case.numerics.settle_rtol
+    recent = speeds[-max(window, 2):]  # settled: the window's periods (at least the last two) agree
+    spread = float((recent.max() - recent.min()) / recent.mean()) if recent.size > 1 and recent.mean() > 0 else math.inf
+    settled = spread <= case.numerics.settle_rtol
     per_period = {
         "period": np.arange(1, periods + 1),
         "V_um_s": speeds * 1e6,
@@ -605,7 +609,7 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
     else:
         run = integrate(model, case)
         motion = measure(model, case, run)
-    l, f = model.scales.length, model.scales.frequency
+    f = model.scales.frequency
     if model.prescribed is not None:
         F_a = head_force_needed(model, case, run)
     else:
@@ -630,8 +634,10 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
         "periods": case.numerics.periods,
         "velocity_periods": case.numerics.velocity_periods,
         "settled": motion.settled,
-        "period_spread": motion.spread,
+        "period_spread": motion.spread if math.isfinite(motion.spread) else None,
         "bars": bars,
+        "head_radius_um": case.head.radius * 1e6,
+        "length_um": case.flagellum.length * 1e6,
         "nfev": run.nfev,
         "njev": run.njev,
         "amplitude_solves": solves,
@@ -645,7 +651,6 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
     for key, value in summary.items():
         if isinstance(value, float) and not math.isfinite(value):
             raise SolverError(f"bar2d produced a non-finite {key}")
-    del l
     return PointResult(summary=summary, tables=tables, warnings=_validity(case, model, run, motion))
 
 
@@ -713,8 +718,9 @@ def _validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) -
     if largest > JOINT_ANGLE_BOUND:
         warnings.append(ValidityWarning("bar_resolution", f"neighbouring bars turn by up to {largest:.3g} rad "
                                         f"(> {JOINT_ANGLE_BOUND}): use more bars to resolve the bending"))
-    if case.numerics.velocity_periods > 1 and not motion.settled:
-        warnings.append(ValidityWarning("unsettled", f"the per-period speed still varies by {motion.spread:.3g} "
-                                        f"(> {case.numerics.settle_rtol:g}) over the last {case.numerics.velocity_periods} "
-                                        "periods: integrate more periods"))
+    if not motion.settled:
+        spread = f"varies by {motion.spread:.3g}" if math.isfinite(motion.spread) else "cannot be judged from one period"
+        warnings.append(ValidityWarning("unsettled", f"the per-period speed {spread} (settle_rtol "
+                                        f"{case.numerics.settle_rtol:g}) over the last "
+                                        f"{max(case.numerics.velocity_periods, 2)} periods: integrate more periods"))
     return warnings
