@@ -32,6 +32,16 @@ def beam1d(case: str | Path | dict, *, runs_root: str | Path = "runs", force: bo
     return run("beam1d", case, runs_root=runs_root, force=force, progress=progress)
 
 
+def bar2d(case: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
+          progress: Callable[[str], None] | None = None) -> RunResult:
+    """The 2D bar-joint swimmer of Chapter 4 (corrected RFT): trajectory, V_ave, y0a, F_a, heading.
+
+    run.result holds 'V_ave_um_s', 'y0a_um', 'F_a_N', 'heading_deg', 'periods', 'nfev', ...; run.table
+    reads 'trajectory', 'periods', 'centreline' and 'bars'.
+    """
+    return run("bar2d", case, runs_root=runs_root, force=force, progress=progress)
+
+
 def sweep(sweep_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
           backend: str = "loky", scheduler: str | None = None,
           progress: Callable[[str], None] | None = None) -> RunResult:

@@ -268,7 +268,7 @@ class Bar2DNumerics(Section):
     samples_per_period: int = Field(32, ge=8, le=4096, title="trajectory samples per period")
     method: Literal["LSODA", "BDF", "Radau"] = Field(
         "LSODA", title="LSODA (ODEPACK through scipy.integrate.odeint), or solve_ivp's BDF or Radau")
-    rtol: float = Field(1e-5, ge=1e-12, le=1e-2, title="relative tolerance (absolute: 1e-2 x rtol in units of l and rad)")
+    rtol: float = Field(1e-6, ge=1e-12, le=1e-2, title="relative tolerance (absolute: 1e-2 x rtol in units of l and rad)")
     formulation: Literal["reduced", "full"] = Field(
         "reduced", title="reduced coordinates (N+2, analytic Jacobian) or the full (3N+3) Eq 4.38 (for checking)")
     settle_rtol: float = Field(0.01, gt=0.0, lt=1.0, title="settled: per-period speeds of the window within this")
