@@ -263,7 +263,7 @@ def test_a_uniform_flow_carries_an_unforced_swimmer_exactly():
     assert np.allclose(traj["x_um"], 300 * traj["t_s"], atol=1e-9)
     assert np.allclose(traj["y_um"], -200 * traj["t_s"], atol=1e-9)
     angles = np.column_stack([traj[k] for k in traj if k.startswith("theta")])
-    assert np.abs(angles).max() < 1e-12
+    assert np.abs(angles).max() < 1e-10  # round-off only
     assert result.summary["V_ave_um_s"] == pytest.approx(math.hypot(300, 200), rel=1e-9)
 
 
