@@ -69,6 +69,7 @@ bench:
 	$(PYTHON) benchmarks/bench_beam1d_band.py
 	$(PYTHON) benchmarks/bench_cli.py
 	$(PYTHON) benchmarks/bench_sweep.py
+	$(PYTHON) benchmarks/bench_bar2d.py
 
 clean-runs:
 	rm -rf runs
