@@ -378,3 +378,58 @@ def test_target_amplitude_is_met_and_F_a_reported():
     assert result.summary["y0a_um"] == pytest.approx(20.0, rel=1e-4)
     assert 2e-6 < result.summary["F_a_N"] < 5e-6
     assert result.summary["amplitude_solves"] <= 5
+
+
+RIGID = {
+    "fluid": {"viscosity": "1 Pa*s"},
+    "head": {"shape": "sphere", "radius": "20 um"},
+    "flagellum": {"length": "200 um", "section": "circular", "width": "10 um"},
+    "material": {"youngs_modulus": "100 GPa", "viscosity": "0 Pa*s"},
+    "drag": {"model": "rft"},
+    "numerics": {"bars": 8, "rtol": 1e-10},
+}
+
+
+def test_a_torque_schedule_turns_a_rigid_swimmer_only_while_it_acts():
+    """A pure head torque on [1, 2] periods: no motion before, a turn of tau T / (e - d^2 / b) during
+    (the rigid body's rotational resistance with its translation free), none after."""
+    raw = copy.deepcopy(RIGID)
+    raw["actuation"] = {"frequency": "0.05 Hz", "torque": {"schedule": [{"periods": [1, 2], "value": "2e-15 N*m"}]}}
+    raw["numerics"].update(periods=3, velocity_periods=1)
+    case = Bar2DCase.model_validate(raw)
+    traj = bar2d.solve_point(case).tables["trajectory"]
+    model = bar2d.build_model(case)
+    c_H, c_HR = bar2d.head_drag(case)[:2]
+    R = _rigid_resistance(c_H, c_HR, float(model.c_par[0]), float(model.c_perp[0]), 20e-6, 200e-6)
+    rate = 2e-15 / (R[2, 2] - R[1, 2] ** 2 / R[1, 1])
+    theta, period = np.asarray(traj["theta_1_rad"]), np.asarray(traj["period"])
+    assert np.abs(theta[period <= 1]).max() < 1e-12
+    assert np.allclose(theta[period >= 2], rate * 20.0, rtol=1e-7)
+    during = (period > 1) & (period < 2)
+    assert np.allclose(theta[during], rate * 20.0 * (period[during] - 1), rtol=1e-6)
+
+
+def test_prescribed_heave_of_a_rigid_swimmer_needs_the_rigid_body_force():
+    """Root heave y0a sin wt, pitch 0, stiff joints: the swimmer translates along y, so the head force it
+    needs is omega y0a (c_H + c_perp L) and it does not swim."""
+    raw = copy.deepcopy(RIGID)
+    raw["actuation"] = {"frequency": "100 Hz", "head_motion": {"y0a": "5 um", "theta0a": "0 rad", "phi_h": "180 deg"}}
+    raw["numerics"].update(periods=2, velocity_periods=1)
+    case = Bar2DCase.model_validate(raw)
+    result = bar2d.solve_point(case)
+    model = bar2d.build_model(case)
+    expected = 2 * np.pi * 100 * 5e-6 * (bar2d.head_drag(case)[0] + float(model.c_perp[0]) * 200e-6)
+    # c_perp omega L^4 / EI = 0.06 here: the flagellum bends a little, which changes the force at O(1e-5)
+    assert result.summary["F_a_N"] == pytest.approx(expected, rel=1e-4)
+    assert result.summary["V_ave_um_s"] < 1e-4 * 2 * np.pi * 100 * 5.0  # against the heave speed, um/s
+    assert result.summary["y0a_um"] == pytest.approx(5.0, rel=1e-6)
+
+
+def test_full_formulation_agrees_in_an_acoustic_flow():
+    raw = copy.deepcopy(UNIFORM_HEADLESS)
+    raw["head"] = {"shape": "cylinder", "radius": "20 um"}
+    raw["flow"] = {"velocity_x": "50 um/s", "acoustic": {"amplitude": "2 um", "angle": "60 deg", "wavelength": "1 mm"}}
+    fast = bar2d.solve_point(case_of(raw, bars=4, periods=2, velocity_periods=1, rtol=1e-9))
+    full = bar2d.solve_point(case_of(raw, bars=4, periods=2, velocity_periods=1, rtol=1e-9, formulation="full"))
+    for key in ("V_ave_um_s", "y0a_um", "heading_deg"):
+        assert full.summary[key] == pytest.approx(fast.summary[key], rel=1e-6), key

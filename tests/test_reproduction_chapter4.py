@@ -1,0 +1,41 @@
+"""Chapter 4 through the shipped case files: afms's own values of REPRODUCTION.md (Chapter 4), pinned.
+
+The Sec 4.2 pins are fast and run by default; the Fig 4-7 study is slow (pytest -m slow). A change here
+means the physics changed; REPRODUCTION.md notes H and I explain the differences from the thesis.
+"""
+
+import numpy as np
+import pytest
+
+from afms_cli import api
+from tests.conftest import CONFIGS
+
+
+@pytest.fixture(scope="module")
+def runs_root(tmp_path_factory):
+    return tmp_path_factory.mktemp("runs")
+
+
+def test_fig_4_2_uniform_headless_at_K_3p2(runs_root):
+    points = {p["series"]: p for p in api.bar2d(CONFIGS / "fig4-2.yaml", runs_root=runs_root).result["points"]}
+    thesis_convention = points["I = W_y W_z^3/12 (thesis K)"]
+    assert thesis_convention["V_ave_um_s"] == pytest.approx(380.1, rel=2e-3)  # FSI 383.4 um/s
+    assert thesis_convention["F_a_N"] == pytest.approx(3.552e-6, rel=2e-3)
+    assert thesis_convention["y0a_um"] == pytest.approx(20.0, rel=1e-4)
+    assert points["I = W_z W_y^3/12 (in-plane bending)"]["V_ave_um_s"] == pytest.approx(3575, rel=2e-3)
+
+
+def test_fig_4_3_sperm_like_at_K_5p2(runs_root):
+    result = api.bar2d(CONFIGS / "fig4-3.yaml", runs_root=runs_root).result
+    assert result["V_ave_um_s"] == pytest.approx(5658, rel=2e-3)  # FSI 5537 um/s
+    assert result["F_a_N"] == pytest.approx(4.086e-6, rel=2e-3)  # FSI 4 uN
+    assert result["settled"]
+
+
+@pytest.mark.slow
+def test_fig_4_7_convergence_in_N(runs_root):
+    table = api.sweep(CONFIGS / "fig4-7.yaml", runs_root=runs_root).table("sweep")
+    N, V = np.asarray(table["numerics.bars"]), np.asarray(table["V_ave_um_s"])
+    assert V[N == 20][0] == pytest.approx(153.5, rel=2e-3)
+    assert V[N == 60][0] == pytest.approx(151.8, rel=2e-3)
+    assert np.all(np.abs(np.diff(V[N >= 5])) < 3.0)  # nearly flat above N = 5
