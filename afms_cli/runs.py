@@ -32,7 +32,7 @@ from afms_cli.store import (
 )
 
 #: Summary keys tried in turn to rank the points of a scan (the best point's figures head the summary).
-RANKING_KEYS = ("v_max_um_s", "v_um_s", "V_cs", "V_ave_um_s", "y0a_m")
+RANKING_KEYS = ("v_max_um_s", "v_um_s", "V_cs", "y0a_m")
 
 
 @dataclass(frozen=True)
