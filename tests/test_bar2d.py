@@ -340,15 +340,16 @@ def test_bar_joint_velocity_converges_to_beam1d_massless_with_N():
         "material": {"youngs_modulus": "10 MPa", "viscosity": "20 Pa*s"},
         "drag": {"model": "rft"},
         "actuation": {"frequency": "4600 Hz", "head_motion": {"y0a": "1.8 um", "theta0a": "0 rad", "phi_h": "180 deg"}},
-        "numerics": {"periods": 4, "velocity_periods": 1, "rtol": 1e-9},
+        "numerics": {"periods": 12, "velocity_periods": 2, "rtol": 1e-9},
     }
     errors = []
     for bars in (5, 10, 20, 40):
         result = bar2d.solve_point(case_of(raw, bars=bars))
+        assert result.summary["settled"]
         errors.append(abs(result.summary["V_ave_um_s"] / v_beam - 1.0))
-    assert all(later < earlier for earlier, later in zip(errors, errors[1:]))
-    assert errors[-1] < 0.01
-    assert errors[0] / errors[-1] > 8  # about second order in 1/N
+    ratios = [earlier / later for earlier, later in zip(errors, errors[1:])]
+    assert min(ratios) > 3.5  # second order in 1/N (measured 5.6, 5.1, 4.5)
+    assert errors[-1] < 0.006  # 0.42 % at N = 40
 
 
 # --- convergence and cost -----------------------------------------------------------------------------------
@@ -360,8 +361,10 @@ def test_V_ave_converges_in_tolerance_and_the_default_meets_0p1_percent():
     assert default.summary["V_ave_um_s"] == pytest.approx(reference["V_ave_um_s"], rel=1e-3)
     loose = bar2d.solve_point(case_of(UNIFORM_HEADLESS, rtol=1e-3)).summary
     assert abs(loose["V_ave_um_s"] / reference["V_ave_um_s"] - 1) > abs(default.summary["V_ave_um_s"] / reference["V_ave_um_s"] - 1)
-    # cost guard (counts, not seconds): 25 periods at N = 20 with the default tolerance
-    assert default.summary["nfev"] < 4000 and default.summary["njev"] < 500
+    # cost guard (counts, not seconds): 25 periods at N = 20 with the default tolerance; 3572 and 306 with
+    # scipy 1.17's LSODA, bounded loosely enough for other scipy releases
+    assert default.summary["nfev"] < 6000 and default.summary["njev"] < 600
+    assert default.summary["integrator_fallbacks"] == 0
 
 
 def test_V_ave_converges_in_the_number_of_bars():
@@ -433,3 +436,56 @@ def test_full_formulation_agrees_in_an_acoustic_flow():
     full = bar2d.solve_point(case_of(raw, bars=4, periods=2, velocity_periods=1, rtol=1e-9, formulation="full"))
     for key in ("V_ave_um_s", "y0a_um", "heading_deg"):
         assert full.summary[key] == pytest.approx(fast.summary[key], rel=1e-6), key
+
+
+def test_a_torque_ramp_turns_a_rigid_swimmer_quadratically():
+    raw = copy.deepcopy(RIGID)
+    raw["actuation"] = {"frequency": "0.05 Hz", "torque": {"schedule": [{"periods": [0, 2], "ramp": ["0 N*m", "2e-15 N*m"]}]}}
+    raw["numerics"].update(periods=2, velocity_periods=1, method="BDF")
+    case = Bar2DCase.model_validate(raw)
+    traj = bar2d.solve_point(case).tables["trajectory"]
+    model = bar2d.build_model(case)
+    c_H, c_HR = bar2d.head_drag(case)[:2]
+    R = _rigid_resistance(c_H, c_HR, float(model.c_par[0]), float(model.c_perp[0]), 20e-6, 200e-6)
+    rate_per_torque = 1.0 / (R[2, 2] - R[1, 2] ** 2 / R[1, 1])
+    period = np.asarray(traj["period"])
+    expected = rate_per_torque * 2e-15 / 2 * 20.0 * period**2 / 2  # integral of tau(t) = tau_max t / (2T)
+    assert np.allclose(traj["theta_1_rad"], expected, rtol=0, atol=1e-6 * expected.max())
+
+
+def test_a_harmonic_carried_schedule_equals_the_harmonic_force():
+    carried = copy.deepcopy(UNIFORM_HEADLESS)
+    carried["actuation"] = {"frequency": "1000 Hz", "force_y": {
+        "schedule": [{"periods": [0, 3], "value": "3.55 uN"}], "carrier": "harmonic", "phase": "0 deg"}}
+    a = bar2d.solve_point(case_of(carried, bars=6, periods=3, velocity_periods=1, rtol=1e-9)).summary
+    b = bar2d.solve_point(case_of(UNIFORM_HEADLESS, bars=6, periods=3, velocity_periods=1, rtol=1e-9)).summary
+    assert a["V_ave_um_s"] == pytest.approx(b["V_ave_um_s"], rel=1e-7)
+    assert a["y0a_um"] == pytest.approx(b["y0a_um"], rel=1e-7)
+
+
+def test_per_bar_K_and_given_coefficients_reproduce_the_single_K():
+    single = bar2d.solve_point(case_of(UNIFORM_HEADLESS, bars=5, periods=3, velocity_periods=1, rtol=1e-9))
+    per_bar = copy.deepcopy(UNIFORM_HEADLESS)
+    per_bar["drag"] = {"model": "crft", "K": [3.2] * 5}
+    assert bar2d.solve_point(case_of(per_bar, bars=5, periods=3, velocity_periods=1, rtol=1e-9)).summary[
+        "V_ave_um_s"] == pytest.approx(single.summary["V_ave_um_s"], rel=1e-8)  # 12-digit case values
+    c_par, c_perp = float(single.tables["bars"]["c_par_Pa_s"][0]), float(single.tables["bars"]["c_perp_Pa_s"][0])
+    given = copy.deepcopy(UNIFORM_HEADLESS)
+    given["drag"] = {"model": "coefficients", "c_par": f"{c_par!r} Pa*s", "c_perp": f"{c_perp!r} Pa*s"}
+    assert bar2d.solve_point(case_of(given, bars=5, periods=3, velocity_periods=1, rtol=1e-9)).summary[
+        "V_ave_um_s"] == pytest.approx(single.summary["V_ave_um_s"], rel=1e-8)  # 12-digit case values
+
+
+def test_y0a_follows_the_oscillation_whatever_the_drift():
+    """A nearly rigid swimmer barely swims, so its drift direction is arbitrary: y0a is still the head's
+    oscillation amplitude (here along y), and a target amplitude is met."""
+    raw = copy.deepcopy(RIGID)
+    raw["material"] = {"youngs_modulus": "1 GPa", "viscosity": "0 Pa*s"}
+    raw["actuation"] = {"frequency": "100 Hz", "force_y": {"amplitude": "1 nN"}}
+    raw["numerics"].update(periods=3, velocity_periods=1, rtol=1e-8)
+    result = bar2d.solve_point(Bar2DCase.model_validate(raw))
+    y = np.asarray(result.tables["trajectory"]["y_um"])[-33:]
+    assert result.summary["y0a_um"] == pytest.approx((y.max() - y.min()) / 2, rel=0.02)
+    raw["actuation"]["target_y0a"] = "0.01 um"
+    solved = bar2d.solve_point(Bar2DCase.model_validate(raw)).summary
+    assert solved["y0a_um"] == pytest.approx(0.01, rel=1e-4) and solved["F_a_N"] > 0

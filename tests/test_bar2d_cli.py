@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 import json
 
+import numpy as np
 import pytest
 import yaml
 from typer.testing import CliRunner
@@ -64,6 +65,10 @@ BAD = {
     "head radius without a head": ("head", {"radius": "20 um"}, "head"),
     "velocity window longer than the run": ("numerics", {"velocity_periods": 9}, "velocity_periods"),
     "target without a harmonic force": ("actuation", {"force_y": "1 uN"}, "target_y0a"),
+    "width not slender": ("flagellum", {"width": "250 um"}, "flagellum.width"),
+    "schedule after the run": ("actuation", {"torque": {"schedule": [{"periods": [10, 12], "value": "1e-11 N*m"}]}},
+                               "starts after the run ends"),
+    "more instants than samples": ("outputs", {"centreline_instants": 40}, "centreline_instants"),
 }
 
 
@@ -82,17 +87,24 @@ def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, app, label):
 
 
 def test_a_failing_solve_names_time_period_and_case_and_writes_nothing(tmp_path, app, monkeypatch):
+    """A right-hand side that turns non-finite in period 3: LSODA and the BDF retry both fail; the message
+    names the time, the period and the case; nothing is written and --json's stdout stays empty."""
     from afms_cli.solvers import bar2d
 
-    monkeypatch.setattr(bar2d, "MAX_STEPS_PER_SAMPLE", 3)  # LSODA gives up at once
-    raw = copy.deepcopy(SMALL)
-    raw["numerics"]["rtol"] = 1e-10
+    healthy = bar2d.Dynamics.rhs
+
+    def blows_up(self, t, y):
+        rates = healthy(self, t, y)
+        return rates * np.nan if t > 2.5 else rates
+
+    monkeypatch.setattr(bar2d.Dynamics, "rhs", blows_up)
     runs = tmp_path / "runs"
-    result = invoke(app, "bar2d", write(tmp_path, raw), "--json", "--runs", runs)
+    result = invoke(app, "bar2d", write(tmp_path, SMALL), "--json", "--runs", runs)
     assert result.exit_code == 1
-    assert result.stdout == ""  # ODEPACK's own messages never reach --json's stdout
+    assert result.stdout == ""
     message = result.stderr
-    assert "failed at t = " in message and " of 4)" in message and "(period " in message and "N=6" in message and "K=3.2" in message
+    assert "failed at t = " in message and "(period 3 of 4)" in message and "N=6" in message and "K=3.2" in message
+    assert "Traceback" not in message
     assert not (runs / "bar2d").exists() or not any((runs / "bar2d").iterdir())
 
 

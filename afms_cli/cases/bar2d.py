@@ -311,6 +311,18 @@ class Bar2DCase(Section):
             raise ValueError(f"flagellum.taper {flagellum.taper:g} makes bar {bars}'s width non-positive "
                              f"(W_y0 x {tip_factor:.3g}, Eq 4.39 with {bars} bars): use taper < "
                              f"{1.0 / last_X**flagellum.taper_power:.4g}")
+        if flagellum.width >= flagellum.length:
+            raise ValueError(f"flagellum.width ({flagellum.width:g} m) must be below its length ({flagellum.length:g} m): "
+                             "slender-body drag (Eq 4.12/4.20) needs ln(2L/W) well above 0")
+        for name in ("force_x", "force_y", "torque"):
+            component = getattr(self.actuation, name)
+            for segment in getattr(component, "schedule", None) or []:
+                if segment.periods[0] >= self.numerics.periods:
+                    raise ValueError(f"actuation.{name}: the segment [{segment.periods[0]:g}, {segment.periods[1]:g}] "
+                                     f"starts after the run ends (numerics.periods = {self.numerics.periods})")
+        if self.outputs.centreline_instants > self.numerics.samples_per_period:
+            raise ValueError(f"outputs.centreline_instants ({self.outputs.centreline_instants}) must be <= "
+                             f"numerics.samples_per_period ({self.numerics.samples_per_period})")
         for name in ("K", "c_par", "c_perp"):
             value = getattr(self.drag, name)
             if isinstance(value, list) and len(value) != bars:

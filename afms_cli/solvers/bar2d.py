@@ -6,15 +6,17 @@ forces F / (l^2 f mu), torques tau / (l^3 f mu), drag per length c / mu, head dr
 c_HR / (l^3 mu), joint springs and dampers k / (l^3 f mu) and d / (l^3 mu), flow u / (l f). In these
 units omega = 2 pi. The state is the reduced coordinates q = (x_0, y_0, theta_1..theta_N) of
 physics.bar_joint (or, with head_motion prescribed, its free part (x_0, theta_2..theta_N)); it starts
-straight at rest and is integrated by scipy's BDF or Radau with the analytic Jacobian
-A^-1 dr/dq of physics.bar_joint.residual_jacobian. numerics.formulation: full solves the (3N+3) system
+straight at rest and is integrated by ODEPACK's LSODA (scipy.integrate.odeint; the default) or
+solve_ivp's BDF or Radau, with the analytic Jacobian A^-1 dr/dq of physics.bar_joint.residual_jacobian.
+A piece LSODA fails on is redone with BDF (counted in `integrator_fallbacks`). numerics.formulation: full solves the (3N+3) system
 of Eq 4.38 (physics.bar_joint_full) at every step instead, with a finite-difference Jacobian: a
 slower, independent route for checking.
 
 Measured (Sec 4.5): the head's displacement over each period times f; V_ave is the displacement over
 the last `velocity_periods` periods times f / n, its direction `heading_deg`. The head amplitude y0a is
-the first-harmonic amplitude of the head's position across that direction over the last period, after
-removing the period's mean drift (a line through its two ends). With `target_y0a`, the harmonic head
+the semi-major axis of the first-harmonic ellipse of the head's motion over the last period, after
+removing the period's drift (a line through its two ends): the amplitude along the line the head
+oscillates on, whatever the swimming direction. With `target_y0a`, the harmonic head
 force is scaled (scipy.optimize.root_scalar, secant) until y0a matches; F_a is then the amplitude of
 that force. With head_motion prescribed, F_a is the first-harmonic amplitude of the y-force the head
 needs.
@@ -27,6 +29,7 @@ import math
 import os
 import sys
 import tempfile
+import threading
 import warnings
 from dataclasses import dataclass, field
 from typing import Callable
@@ -50,7 +53,7 @@ HEAD_REYNOLDS_BOUND = 0.1  # Re of Eq 4.28 (Lamb's cylinder formula needs Re << 
 JOINT_ANGLE_BOUND = 0.3  # rad between neighbouring bars: more bars needed to resolve the bending
 #: Most LSODA steps between two trajectory samples.
 MAX_STEPS_PER_SAMPLE = 50_000
-#: Most F_a evaluations of a target_y0a solve.
+#: Most secant iterations of a target_y0a solve (each one integration, after the first two).
 MAX_AMPLITUDE_SOLVES = 12
 
 
@@ -384,6 +387,7 @@ class Integration:
     njev: int
     nlu: int
     harmonic_scale: float
+    fallbacks: int = 0  # LSODA pieces redone with BDF
 
 
 def integrate(model: Model, case: Bar2DCase, harmonic_scale: float = 1.0) -> Integration:
@@ -405,12 +409,13 @@ def integrate(model: Model, case: Bar2DCase, harmonic_scale: float = 1.0) -> Int
     jacobian = dynamics.jacobian if numerics.formulation == "reduced" else None
     y = dynamics.initial()
     times, states = [np.array([0.0])], [y[None, :]]
-    nfev = njev = nlu = 0
+    nfev = njev = nlu = fallbacks = 0
     for start, stop in zip(edges[:-1], edges[1:]):
         inside = t_all[(t_all > start) & (t_all < stop)]
         t_out = np.concatenate([[start], inside, [stop]])
-        piece, work = _integrate_piece(dynamics, jacobian, numerics, t_out, y)
+        piece, work, redone = _integrate_piece(dynamics, jacobian, numerics, t_out, y)
         nfev, njev, nlu = nfev + work[0], njev + work[1], nlu + work[2]
+        fallbacks += int(redone)
         y = piece[-1]
         keep = np.isin(t_out[1:], t_all)
         times.append(t_out[1:][keep])
@@ -418,32 +423,69 @@ def integrate(model: Model, case: Bar2DCase, harmonic_scale: float = 1.0) -> Int
     t = np.concatenate(times)
     free = np.concatenate(states)
     q = np.array([dynamics.full_state(ti, yi) for ti, yi in zip(t, free)]) if model.prescribed is not None else free
-    return Integration(t, q, nfev, njev, nlu, harmonic_scale)
+    return Integration(t, q, nfev, njev, nlu, harmonic_scale, fallbacks)
 
 
 def _integrate_piece(dynamics: Dynamics, jacobian, numerics, t_out: np.ndarray, y0: np.ndarray):
-    """States at t_out (first row y0) and (nfev, njev, nlu) of one smooth piece of the actuation."""
-    rtol, atol = numerics.rtol, numerics.rtol * ATOL_FACTOR
-    period = lambda t: f"t = {t / dynamics.model.scales.frequency:.4g} s (period {int(t) + 1} of {numerics.periods})"
-    if numerics.method == "LSODA":
-        from scipy.integrate import odeint
+    """States at t_out (first row y0), (nfev, njev, nlu) and whether BDF redid it, for one smooth piece.
 
-        with _fortran_output() as messages, warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # ODEintWarning: the failure is raised below with the case named
-            states, info = odeint(dynamics.rhs, y0, t_out, Dfun=jacobian, tfirst=True, rtol=rtol, atol=atol,
-                                  full_output=True, mxstep=MAX_STEPS_PER_SAMPLE, printmessg=False)
-        if info["message"] != "Integration successful." or not np.all(np.isfinite(states)):
-            reached = dynamics.latest_time if dynamics.latest_time is not None else float(t_out[0])
-            detail = " ".join(messages().split())[:300]
-            raise SolverError(f"bar2d integration (LSODA) failed at {period(reached)}: {info['message']}"
-                              + (f" ({detail})" if detail else ""))
-        used = int(info["nfe"][-1]), int(info["nje"][-1])
-        return states, (used[0], used[1], used[1])
-    solution = solve_ivp(dynamics.rhs, (t_out[0], t_out[-1]), y0, method=numerics.method, t_eval=t_out,
+    A piece that LSODA fails on (a very stiff swimmer just after a step of a schedule, for one) is
+    redone by solve_ivp's BDF before anything is reported as failed.
+    """
+    if numerics.method == "LSODA":
+        try:
+            states, work = _lsoda_piece(dynamics, jacobian, numerics, t_out, y0)
+            return states, work, False
+        except SolverError:
+            states, work = _solve_ivp_piece(dynamics, jacobian, numerics, t_out, y0, "BDF")
+            return states, work, True
+    states, work = _solve_ivp_piece(dynamics, jacobian, numerics, t_out, y0, numerics.method)
+    return states, work, False
+
+
+def _failure_time(dynamics: Dynamics, numerics, t_out: np.ndarray, states: np.ndarray | None) -> str:
+    """'t = ... s (period k of P)' of a failure: the first non-finite sample, or the last time reached."""
+    if states is not None and states.size and not np.all(np.isfinite(states)):
+        reached = float(t_out[int(np.argmax(~np.all(np.isfinite(states), axis=1)))])
+    else:
+        latest = dynamics.latest_time if dynamics.latest_time is not None else float(t_out[0])
+        reached = min(max(latest, float(t_out[0])), float(t_out[-1]))
+    period = min(int(reached) + 1, numerics.periods)
+    return f"t = {reached / dynamics.model.scales.frequency:.4g} s (period {period} of {numerics.periods})"
+
+
+def _lsoda_piece(dynamics: Dynamics, jacobian, numerics, t_out: np.ndarray, y0: np.ndarray):
+    from scipy.integrate import odeint
+
+    rtol, atol = numerics.rtol, numerics.rtol * ATOL_FACTOR
+    dynamics.latest_time = None
+    with _fortran_output() as messages, warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # ODEintWarning: the failure is raised below with the case named
+        states, info = odeint(dynamics.rhs, y0, t_out, Dfun=jacobian, tfirst=True, rtol=rtol, atol=atol,
+                              full_output=True, mxstep=MAX_STEPS_PER_SAMPLE, printmessg=False,
+                              tcrit=[t_out[-1]])  # never step past the piece's end (a schedule's corner)
+    finite = bool(np.all(np.isfinite(states)))
+    if info["message"] != "Integration successful." or not finite:
+        detail = " ".join(messages().split())[:300]
+        reason = info["message"] if finite else "the state became non-finite"
+        raise SolverError(f"bar2d integration (LSODA) failed at {_failure_time(dynamics, numerics, t_out, states)}: "
+                          f"{reason}" + (f" ({detail})" if detail else ""))
+    used = int(info["nfe"][-1]), int(info["nje"][-1])
+    return states, (used[0], used[1], used[1])
+
+
+def _solve_ivp_piece(dynamics: Dynamics, jacobian, numerics, t_out: np.ndarray, y0: np.ndarray, method: str):
+    rtol, atol = numerics.rtol, numerics.rtol * ATOL_FACTOR
+    dynamics.latest_time = None
+    solution = solve_ivp(dynamics.rhs, (t_out[0], t_out[-1]), y0, method=method, t_eval=t_out,
                          rtol=rtol, atol=atol, jac=jacobian)
-    if solution.status != 0 or not np.all(np.isfinite(solution.y)):
-        reached = float(solution.t[-1]) if solution.t.size else float(t_out[0])
-        raise SolverError(f"bar2d integration ({numerics.method}) failed at {period(reached)}: {solution.message}")
+    finite = bool(np.all(np.isfinite(solution.y)))
+    if solution.status != 0 or not finite:
+        states = solution.y.T if solution.y.size else None
+        reason = solution.message if finite else "the state became non-finite"
+        raise SolverError(f"bar2d integration ({method}) failed at "
+                          f"{_failure_time(dynamics, numerics, t_out[: len(solution.t)] if finite else t_out, states)}: "
+                          f"{reason}")
     return solution.y.T, (solution.nfev, solution.njev, solution.nlu)
 
 
@@ -451,8 +493,12 @@ def _integrate_piece(dynamics: Dynamics, jacobian, numerics, t_out: np.ndarray, 
 def _fortran_output():
     """Capture what ODEPACK writes on file descriptor 1, so that it never reaches --json's stdout.
 
-    Yields a callable returning the captured text (read after the block).
+    Yields a callable returning the captured text (read after the block). File descriptor 1 belongs to
+    the whole process, so the capture is made only in the main thread (a threaded worker leaves it alone).
     """
+    if threading.current_thread() is not threading.main_thread():
+        yield lambda: ""
+        return
     sys.stdout.flush()
     saved = os.dup(1)
     with tempfile.TemporaryFile(mode="w+b") as sink:
@@ -472,11 +518,27 @@ def first_harmonic(signal: np.ndarray, t: np.ndarray) -> tuple[float, float]:
 
     The period's drift is removed first: the line through its two ends.
     """
+    c, s = _harmonic_parts(signal, t)
+    return float(math.hypot(c, s)), float(math.atan2(-s, c))
+
+
+def _harmonic_parts(signal: np.ndarray, t: np.ndarray) -> tuple[float, float]:
+    """Cosine and sine coefficients of the drift-free first harmonic (see first_harmonic)."""
     detrended = signal - (signal[0] + (signal[-1] - signal[0]) * (t - t[0]) / (t[-1] - t[0]))
     values, times = detrended[:-1], t[:-1]
-    c = 2.0 * np.mean(values * np.cos(2 * np.pi * times))
-    s = 2.0 * np.mean(values * np.sin(2 * np.pi * times))
-    return float(math.hypot(c, s)), float(math.atan2(-s, c))
+    return 2.0 * np.mean(values * np.cos(2 * np.pi * times)), 2.0 * np.mean(values * np.sin(2 * np.pi * times))
+
+
+def oscillation_amplitude(points: np.ndarray, t: np.ndarray) -> float:
+    """Semi-major axis of the first-harmonic ellipse of a 2D motion over one period (drift removed).
+
+    points: (S+1, 2). The harmonic part is a cos(wt) + b sin(wt) with a, b in R^2; its largest excursion
+    is the square root of the largest eigenvalue of a a^T + b b^T. For a motion along one line this is
+    that line's first-harmonic amplitude, whatever the line's direction.
+    """
+    (ax, bx), (ay, by) = _harmonic_parts(points[:, 0], t), _harmonic_parts(points[:, 1], t)
+    a, b = np.array([ax, ay]), np.array([bx, by])
+    return float(math.sqrt(max(np.linalg.eigvalsh(np.outer(a, a) + np.outer(b, b))[-1], 0.0)))
 
 
 @dataclass(frozen=True)
@@ -502,9 +564,8 @@ def measure(model: Model, case: Bar2DCase, run: Integration) -> Motion:
     displacement = at_periods[-1] - at_periods[-1 - window]
     V_ave = float(np.hypot(*displacement) * f / window)
     heading = float(math.atan2(displacement[1], displacement[0]))
-    across = np.array([-math.sin(heading), math.cos(heading)])
     last = slice(len(run.t) - samples - 1, len(run.t))
-    y0a, _ = first_harmonic(head[last] @ across, run.t[last])
+    y0a = oscillation_amplitude(head[last], run.t[last])
     recent = speeds[-max(window, 2):]  # settled: the window's periods (at least the last two) agree
     spread = float((recent.max() - recent.min()) / recent.mean()) if recent.size > 1 and recent.mean() > 0 else math.inf
     settled = spread <= case.numerics.settle_rtol
@@ -534,7 +595,7 @@ def head_force_needed(model: Model, case: Bar2DCase, run: Integration) -> float:
 
 
 def solve_amplitude(model: Model, case: Bar2DCase, progress: Callable[[str], None]):
-    """Scale the harmonic head force until y0a = target_y0a (secant, scipy.optimize.root_scalar).
+    """Scale the harmonic head force until y0a = target_y0a (secant on log(scale), scipy's root_scalar).
 
     Returns
     -------
@@ -552,20 +613,23 @@ def solve_amplitude(model: Model, case: Bar2DCase, progress: Callable[[str], Non
             progress(f"bar2d: F_a x {scale:.6g}: y0a = {cache[scale][1].y0a * 1e6:.6g} um")
         return cache[scale]
 
-    def mismatch(scale: float) -> float:
-        return evaluate(scale)[1].y0a / target - 1.0
+    def mismatch(log_scale: float) -> float:  # in log(scale): the force is never scaled through zero
+        return evaluate(math.exp(log_scale))[1].y0a / target - 1.0
 
     first = evaluate(1.0)[1].y0a
     if not first > 0:
         raise SolverError("bar2d: the harmonic head force moves the head by 0; cannot solve for target_y0a")
-    second = target / first
-    result = root_scalar(mismatch, method="secant", x0=1.0, x1=second, rtol=case.numerics.target_rtol / 10,
-                         maxiter=MAX_AMPLITUDE_SOLVES)
+    try:
+        result = root_scalar(mismatch, method="secant", x0=0.0, x1=math.log(target / first),
+                             xtol=case.numerics.target_rtol / 10, maxiter=MAX_AMPLITUDE_SOLVES)
+        flag = result.flag
+    except (OverflowError, ValueError) as error:
+        flag = f"{type(error).__name__}: {error}"
     best = min(cache, key=lambda scale: abs(cache[scale][1].y0a / target - 1.0))
     error = abs(cache[best][1].y0a / target - 1.0)
     if error > case.numerics.target_rtol:
         raise SolverError(f"bar2d: y0a = {case.actuation.target_y0a * 1e6:g} um not reached: best "
-                          f"{cache[best][1].y0a * 1e6:.6g} um after {len(cache)} solves ({result.flag})")
+                          f"{cache[best][1].y0a * 1e6:.6g} um after {len(cache)} solves ({flag})")
     run, motion = cache[best]
     return run, motion, len(cache)
 
@@ -613,7 +677,7 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
     if model.prescribed is not None:
         F_a = head_force_needed(model, case, run)
     else:
-        F_a = math.hypot(model.force_x.harmonic_amplitude, model.force_y.harmonic_amplitude) * run.harmonic_scale
+        F_a = math.hypot(model.force_x.harmonic_amplitude, model.force_y.harmonic_amplitude) * abs(run.harmonic_scale)
         F_a *= model.scales.force
     samples, bars = case.numerics.samples_per_period, model.bars
     tables = {
@@ -646,6 +710,8 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
     }
     if case.numerics.method != "LSODA":
         summary["nlu"] = run.nlu
+    else:
+        summary["integrator_fallbacks"] = run.fallbacks
     if model.head_reynolds is not None:
         summary["head_reynolds"] = model.head_reynolds
     for key, value in summary.items():
