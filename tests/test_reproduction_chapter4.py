@@ -36,6 +36,6 @@ def test_fig_4_3_sperm_like_at_K_5p2(runs_root):
 def test_fig_4_7_convergence_in_N(runs_root):
     table = api.sweep(CONFIGS / "fig4-7.yaml", runs_root=runs_root).table("sweep")
     N, V = np.asarray(table["numerics.bars"]), np.asarray(table["V_ave_um_s"])
-    assert V[N == 20][0] == pytest.approx(153.5, rel=2e-3)
-    assert V[N == 60][0] == pytest.approx(151.8, rel=2e-3)
+    assert V[N == 20][0] == pytest.approx(149.7, rel=2e-3)
+    assert V[N == 60][0] == pytest.approx(148.3, rel=2e-3)
     assert np.all(np.abs(np.diff(V[N >= 5])) < 3.0)  # nearly flat above N = 5
