@@ -441,7 +441,7 @@ def test_full_formulation_agrees_in_an_acoustic_flow():
 def test_a_torque_ramp_turns_a_rigid_swimmer_quadratically():
     raw = copy.deepcopy(RIGID)
     raw["actuation"] = {"frequency": "0.05 Hz", "torque": {"schedule": [{"periods": [0, 2], "ramp": ["0 N*m", "2e-15 N*m"]}]}}
-    raw["numerics"].update(periods=2, velocity_periods=1, method="BDF")
+    raw["numerics"].update(periods=2, velocity_periods=1, rtol=1e-8)
     case = Bar2DCase.model_validate(raw)
     traj = bar2d.solve_point(case).tables["trajectory"]
     model = bar2d.build_model(case)
