@@ -147,13 +147,6 @@ def _component_type(kind: str, unit: str, name: str):
                 raise ValueError("give exactly one of 'value' and 'ramp'")
             return self
 
-        def at(self, period):
-            """The segment's value at `period` (inside it)."""
-            if self.value is not None:
-                return self.value
-            start, stop = self.periods
-            return self.ramp[0] + (self.ramp[1] - self.ramp[0]) * (period - start) / (stop - start)
-
     class Schedule(Section):
         """A piecewise schedule (0 outside its segments), optionally carried by cos(omega t + phase)."""
 

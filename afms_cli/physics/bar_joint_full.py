@@ -312,27 +312,7 @@ def full_system(
     return matrix, rhs
 
 
-def solve_full(
-    bar_x,
-    bar_y,
-    bar_angle,
-    head_x,
-    head_y,
-    half_length,
-    head_radius,
-    c_par,
-    c_perp,
-    head_drag,
-    head_rotational_drag,
-    youngs_modulus,
-    material_viscosity,
-    second_moment,
-    force_x,
-    force_y,
-    torque,
-    bar_flow=None,
-    head_flow=None,
-):
+def solve_full(*args, **kwargs):
     """Solve Eq 4.38 for the velocities at one instant.
 
     Same parameters as :func:`full_system`.
@@ -343,27 +323,7 @@ def solve_full(
         [xdot_0, ydot_0, thetadot_0, xdot_1, ydot_1, thetadot_1, ..., thetadot_N]
         [length / time, rad / time].
     """
-    matrix, rhs = full_system(
-        bar_x,
-        bar_y,
-        bar_angle,
-        head_x,
-        head_y,
-        half_length,
-        head_radius,
-        c_par,
-        c_perp,
-        head_drag,
-        head_rotational_drag,
-        youngs_modulus,
-        material_viscosity,
-        second_moment,
-        force_x,
-        force_y,
-        torque,
-        bar_flow=bar_flow,
-        head_flow=head_flow,
-    )
+    matrix, rhs = full_system(*args, **kwargs)
     return np.linalg.solve(matrix, rhs)
 
 

@@ -42,7 +42,7 @@ from afms_cli.cases.bar2d import Bar2DCase, is_harmonic, is_schedule
 from afms_cli.errors import SolverError
 from afms_cli.physics import bar_joint, bar_joint_full, crft
 from afms_cli.physics.drag import rft_drag_coefficients
-from afms_cli.solvers.base import PointResult, ValidityWarning
+from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case
 
 #: Absolute tolerance relative to rtol (state in units of l and rad).
 ATOL_FACTOR = 1e-2
@@ -169,7 +169,6 @@ class Model:
     second_moments: np.ndarray  # m^4
     modulus: float  # E / (f mu)
     material_viscosity: float  # eta / mu
-    bar_moments: np.ndarray  # I_i / l^4
     c_par: np.ndarray  # Pa s
     c_perp: np.ndarray
     K: np.ndarray | None
@@ -179,6 +178,11 @@ class Model:
     @property
     def bars(self) -> int:
         return self.chain.bars
+
+    @property
+    def bar_moments(self) -> np.ndarray:
+        """I_i / l^4, the second moments in solver units."""
+        return self.second_moments / self.scales.length**4
 
     def force(self, t: float, harmonic_scale: float = 1.0) -> np.ndarray:
         return np.array([self.force_x.value(t, harmonic_scale), self.force_y.value(t, harmonic_scale),
@@ -261,7 +265,8 @@ def build_model(case: Bar2DCase) -> Model:
         force_x=_component(actuation.force_x, scales.force), force_y=_component(actuation.force_y, scales.force),
         torque=_component(actuation.torque, scales.torque), flow=flow, prescribed=prescribed,
         initial_angle=math.radians(case.initial.angle), widths=widths, second_moments=I,
-        modulus=material.youngs_modulus / (f * mu), material_viscosity=material.viscosity / mu, bar_moments=I / l**4, c_par=c_par, c_perp=c_perp, K=K,
+        modulus=material.youngs_modulus / (f * mu), material_viscosity=material.viscosity / mu,
+        c_par=c_par, c_perp=c_perp, K=K,
         head_reynolds=reynolds, breakpoints=tuple(t for t in breakpoints if 0 < t < case.numerics.periods),
     )
 
@@ -371,10 +376,8 @@ class Dynamics:
             chain.c_par, chain.c_perp, chain.head_drag, chain.head_rotational_drag,
             model.modulus, model.material_viscosity, model.bar_moments, force[0], force[1], force[2],
             bar_flow=None if flow is None else flow.bars, head_flow=None if flow is None else flow.head)
-        if model.prescribed is None:
-            X_dot = np.linalg.solve(matrix, rhs)
-            return np.concatenate([X_dot[:2], X_dot[2::3][1:]])
-        raise SolverError("numerics.formulation full supports a head force, not a prescribed head motion")
+        X_dot = np.linalg.solve(matrix, rhs)  # a prescribed head is refused with this route (cases.bar2d)
+        return np.concatenate([X_dot[:2], X_dot[2::3][1:]])
 
 
 @dataclass
@@ -513,13 +516,12 @@ def _fortran_output():
             captured.append(sink.read().decode(errors="replace"))
 
 
-def first_harmonic(signal: np.ndarray, t: np.ndarray) -> tuple[float, float]:
-    """Amplitude and phase of the first harmonic of one period of uniform samples (both ends included).
+def first_harmonic(signal: np.ndarray, t: np.ndarray) -> float:
+    """Amplitude of the first harmonic of one period of uniform samples (both ends included).
 
     The period's drift is removed first: the line through its two ends.
     """
-    c, s = _harmonic_parts(signal, t)
-    return float(math.hypot(c, s)), float(math.atan2(-s, c))
+    return float(math.hypot(*_harmonic_parts(signal, t)))
 
 
 def _harmonic_parts(signal: np.ndarray, t: np.ndarray) -> tuple[float, float]:
@@ -590,7 +592,7 @@ def head_force_needed(model: Model, case: Bar2DCase, run: Integration) -> float:
         q_dot, system, _ = dynamics.solve_rates(t, q)
         residual = system.rhs - system.matrix @ q_dot  # the generalised force the prescribed coordinates lack
         force.append(-residual[1])
-    amplitude, _ = first_harmonic(np.asarray(force), run.t[list(rows)])
+    amplitude = first_harmonic(np.asarray(force), run.t[list(rows)])
     return amplitude * model.scales.force
 
 
@@ -657,12 +659,8 @@ def solve_point(case: Bar2DCase, progress: Callable[[str], None] = lambda messag
     SolverError
         If the integration fails or blows up (naming the time, the period and the case).
     """
-    try:
+    with naming_the_case("bar2d", describe(case)):
         return _solve_point(case, progress)
-    except SolverError as error:
-        raise SolverError(f"{error} [{describe(case)}]") from error
-    except (np.linalg.LinAlgError, FloatingPointError, ValueError, ZeroDivisionError) as error:
-        raise SolverError(f"bar2d failed ({type(error).__name__}: {error}) [{describe(case)}]") from error
 
 
 def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResult:

@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field
 from typing import Any
+
+import numpy as np
+
+from afms_cli.errors import SolverError
 
 from afms_cli.physics.acoustics import pressure_from_intensity
 
@@ -50,3 +55,26 @@ def acoustic_pressure(actuation, fluid) -> float:
     if actuation.pressure is not None:
         return actuation.pressure
     return float(pressure_from_intensity(actuation.intensity, fluid.density, fluid.sound_speed))
+
+
+#: Numerical failures inside a solver that become a SolverError naming the case.
+NUMERICAL_FAILURES = (np.linalg.LinAlgError, FloatingPointError, ValueError, ZeroDivisionError)
+
+
+@contextlib.contextmanager
+def naming_the_case(command: str, description: str):
+    """Re-raise a solver's failures as one SolverError that ends with the case's parameters.
+
+    Parameters
+    ----------
+    command : str
+        'beam1d', 'bar2d', ...
+    description : str
+        One line of the case's parameters (each solver's `describe`).
+    """
+    try:
+        yield
+    except SolverError as error:
+        raise SolverError(f"{error} [{description}]") from error
+    except NUMERICAL_FAILURES as error:
+        raise SolverError(f"{command} failed ({type(error).__name__}: {error}) [{description}]") from error

@@ -27,7 +27,7 @@ from afms_cli.cases.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
 from afms_cli.errors import SolverError
 from afms_cli.physics import cantilever, cauchy_euler, galerkin, propulsion, taper, uniform
 from afms_cli.physics.drag import rft_drag_coefficients, sphere_drag_coefficient
-from afms_cli.solvers.base import PointResult, ValidityWarning, acoustic_pressure
+from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case, acoustic_pressure
 from afms_cli.solvers.peaks import locate_peaks
 
 #: Frequencies evaluated at once (bounds memory: chunk x quadrature points complex arrays).
@@ -464,12 +464,8 @@ def solve_point(case: Beam1DCase, progress: Callable[[str], None] = lambda messa
     SolverError
         Naming the case's parameters, if a solve fails or gives non-finite values.
     """
-    try:
+    with naming_the_case("beam1d", describe(case)):
         return _solve_point(case, progress)
-    except SolverError as error:
-        raise SolverError(f"{error} [{describe(case)}]") from error
-    except (np.linalg.LinAlgError, FloatingPointError, ValueError, ZeroDivisionError) as error:
-        raise SolverError(f"beam1d failed ({type(error).__name__}: {error}) [{describe(case)}]") from error
 
 
 def _solve_point(case: Beam1DCase, progress: Callable[[str], None]) -> PointResult:
