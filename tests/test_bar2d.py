@@ -218,25 +218,33 @@ def _rigid_resistance(c_H, c_HR, c_par, c_perp, R, L):
     return np.array([[a, 0, 0], [0, b, d], [0, d, e]])
 
 
+RIGID = {
+    "fluid": {"viscosity": "1 Pa*s"},
+    "head": {"shape": "sphere", "radius": "20 um"},
+    "flagellum": {"length": "200 um", "section": "circular", "width": "10 um"},
+    "material": {"youngs_modulus": "100 GPa", "viscosity": "0 Pa*s"},
+    "drag": {"model": "rft"},
+    "numerics": {"bars": 8, "rtol": 1e-10},
+}
+
+
+def _rigid_resistance_of(case: Bar2DCase) -> np.ndarray:
+    """_rigid_resistance of a uniform RIGID-like case (head at the origin, flagellum along +x)."""
+    model = bar2d.build_model(case)
+    c_H, c_HR = bar2d.head_drag(case)[:2]
+    return _rigid_resistance(c_H, c_HR, float(model.c_par[0]), float(model.c_perp[0]), case.head.radius,
+                             case.flagellum.length)
+
+
 def test_a_rigid_flagellum_moves_as_the_rigid_body_drag_says():
     """Very stiff joints: the swimmer under a constant head force and torque turns and drifts exactly as a
     rigid rod-and-head body does (its 3x3 resistance integrated in closed form, then solve_ivp)."""
-    raw = {
-        "fluid": {"viscosity": "1 Pa*s"},
-        "head": {"shape": "sphere", "radius": "20 um"},
-        "flagellum": {"length": "200 um", "section": "circular", "width": "10 um"},
-        "material": {"youngs_modulus": "100 GPa", "viscosity": "0 Pa*s"},
-        "drag": {"model": "rft"},
-        "actuation": {"frequency": "0.05 Hz", "force_y": "1 nN", "torque": "2e-15 N*m", "force_x": "0.3 nN"},
-        "numerics": {"bars": 8, "periods": 1, "velocity_periods": 1, "rtol": 1e-10},
-    }
+    raw = copy.deepcopy(RIGID)
+    raw["actuation"] = {"frequency": "0.05 Hz", "force_y": "1 nN", "torque": "2e-15 N*m", "force_x": "0.3 nN"}
+    raw["numerics"].update(periods=1, velocity_periods=1)
     case = Bar2DCase.model_validate(raw)
-    result = bar2d.solve_point(case)
-    traj = result.tables["trajectory"]
-    model = bar2d.build_model(case)
-    c_par, c_perp = float(model.c_par[0]), float(model.c_perp[0])
-    c_H, c_HR = bar2d.head_drag(case)[:2]
-    resistance = _rigid_resistance(c_H, c_HR, c_par, c_perp, 20e-6, 200e-6)
+    traj = bar2d.solve_point(case).tables["trajectory"]
+    resistance = _rigid_resistance_of(case)
     force = np.array([0.3e-9, 1e-9, 2e-15])
 
     def rigid(t, state):
@@ -383,16 +391,6 @@ def test_target_amplitude_is_met_and_F_a_reported():
     assert result.summary["amplitude_solves"] <= 5
 
 
-RIGID = {
-    "fluid": {"viscosity": "1 Pa*s"},
-    "head": {"shape": "sphere", "radius": "20 um"},
-    "flagellum": {"length": "200 um", "section": "circular", "width": "10 um"},
-    "material": {"youngs_modulus": "100 GPa", "viscosity": "0 Pa*s"},
-    "drag": {"model": "rft"},
-    "numerics": {"bars": 8, "rtol": 1e-10},
-}
-
-
 def test_a_torque_schedule_turns_a_rigid_swimmer_only_while_it_acts():
     """A pure head torque on [1, 2] periods: no motion before, a turn of tau T / (e - d^2 / b) during
     (the rigid body's rotational resistance with its translation free), none after."""
@@ -401,9 +399,7 @@ def test_a_torque_schedule_turns_a_rigid_swimmer_only_while_it_acts():
     raw["numerics"].update(periods=3, velocity_periods=1)
     case = Bar2DCase.model_validate(raw)
     traj = bar2d.solve_point(case).tables["trajectory"]
-    model = bar2d.build_model(case)
-    c_H, c_HR = bar2d.head_drag(case)[:2]
-    R = _rigid_resistance(c_H, c_HR, float(model.c_par[0]), float(model.c_perp[0]), 20e-6, 200e-6)
+    R = _rigid_resistance_of(case)
     rate = 2e-15 / (R[2, 2] - R[1, 2] ** 2 / R[1, 1])
     theta, period = np.asarray(traj["theta_1_rad"]), np.asarray(traj["period"])
     assert np.abs(theta[period <= 1]).max() < 1e-12
@@ -444,12 +440,11 @@ def test_a_torque_ramp_turns_a_rigid_swimmer_quadratically():
     raw["numerics"].update(periods=2, velocity_periods=1, rtol=1e-8)
     case = Bar2DCase.model_validate(raw)
     traj = bar2d.solve_point(case).tables["trajectory"]
-    model = bar2d.build_model(case)
-    c_H, c_HR = bar2d.head_drag(case)[:2]
-    R = _rigid_resistance(c_H, c_HR, float(model.c_par[0]), float(model.c_perp[0]), 20e-6, 200e-6)
+    R = _rigid_resistance_of(case)
     rate_per_torque = 1.0 / (R[2, 2] - R[1, 2] ** 2 / R[1, 1])
     period = np.asarray(traj["period"])
     expected = rate_per_torque * 2e-15 / 2 * 20.0 * period**2 / 2  # integral of tau(t) = tau_max t / (2T)
+    # absolute: the first samples lag the rigid law by the joints' O(1e-11 s) relaxation after t = 0
     assert np.allclose(traj["theta_1_rad"], expected, rtol=0, atol=1e-6 * expected.max())
 
 
