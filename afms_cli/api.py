@@ -42,6 +42,19 @@ def bar2d(case: str | Path | dict, *, runs_root: str | Path = "runs", force: boo
     return run("bar2d", case, runs_root=runs_root, force=force, progress=progress)
 
 
+def fitk(fit_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
+         progress: Callable[[str], None] | None = None) -> RunResult:
+    """Calibrate the CRFT factor K against FSI results (Sec 4.6-4.7) and regress it (Table 4-1).
+
+    run.result holds 'fits' (one {case, K, V_fsi_um_s, V_model_um_s, rel_error, solves, ...} per FSI row),
+    'regression' and, for mode shared, 'shared'; run.table reads 'fits', 'evaluations', 'trajectories',
+    'regression'; run.run_dir / 'regression.yaml' is a K-formula file for `drag.K: {from: ...}`.
+    """
+    from afms_cli.fitk import run_fitk
+
+    return run_fitk(fit_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
+
+
 def sweep(sweep_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
           backend: str = "loky", scheduler: str | None = None,
           progress: Callable[[str], None] | None = None) -> RunResult:

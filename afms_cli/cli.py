@@ -42,10 +42,12 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
 
     started = time.perf_counter()
     try:
-        if execution is not None:
+        if execution is not None and command == "sweep":
             from afms_cli.sweep import Execution, run_sweep
 
             result = run_sweep(case, runs_root=runs, force=force, execution=Execution(**execution), progress=_stderr)
+        elif execution is not None:  # another command that runs itself (fitk), with its options
+            result = SOLVERS[command].load("runner")(case, runs_root=runs, force=force, progress=_stderr, **execution)
         else:
             result = run(command, case, runs_root=runs, force=force, progress=_stderr)
     except CaseError as error:
@@ -59,7 +61,7 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
         _stderr(f"error: {error}")
         return EXIT_SOLVER_FAILED
     except KeyboardInterrupt:
-        if execution is not None:
+        if command == "sweep":
             _stderr("interrupted; the finished chunks are stored: run the same command again to resume")
         else:
             _stderr("interrupted; nothing was written")
@@ -91,6 +93,8 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
         print(f"  {len(result.result['peaks'])} peaks located (see peaks.parquet)")
     if command == "sweep":
         _print_sweep(result.result)
+    if command == "fitk":
+        _print_fitk(result.result)
     if result.summary.get("plots"):
         print(f"  plots: {', '.join(result.summary['plots'])}")
     return code
@@ -108,6 +112,44 @@ def _print_sweep(result: dict) -> None:
         print(f"  optimum: {optimum['objective']} = {optimum['value']:.6g} after {optimum['evaluations']} evaluations, "
               f"{optimum['generations']} generations ({optimum['message']})")
         print("  at " + ", ".join(f"{path} = {value:.6g}" for path, value in optimum["parameters"].items()))
+
+
+def _print_fitk(result: dict) -> None:
+    for fit in result.get("fits", []):
+        line = (f"  {fit['case']}: K = {fit['K']:.6g} ({fit['drag']}, second_moment {fit.get('second_moment') or '-'}), "
+                f"V = {fit['V_model_um_s']:.6g} um/s against FSI {fit['V_fsi_um_s']:.6g} ({fit['rel_error']:+.2e}), "
+                f"{fit['solves']} solves")
+        print(line)
+        if "direct_K" in fit:
+            print(f"    direct-K: V = {fit['direct_K']['V_model_um_s']:.6g} um/s ({fit['direct_K']['rel_error']:+.3f}); "
+                  f"RFT (K = 0): {fit['rft']['V_model_um_s']:.6g} um/s ({fit['rft']['rel_error']:+.3f})")
+        if fit.get("max_position_error") is not None:
+            print(f"    max |r_CRFT - r_FSI| / L over the compared periods: {fit['max_position_error']:.4g}")
+    shared = result.get("shared")
+    if shared:
+        print(f"  shared K = {shared['K']:.6g} (rms relative V error {shared['rms_rel_error']:.3g})")
+    for entry in result.get("regression", []):
+        terms = ", ".join(f"{name} = {value:.6g}" + (f" +- {entry['uncertainty'][name]:.2g}"
+                                                     if entry["uncertainty"].get(name) is not None else "")
+                          for name, value in entry["coefficients"].items())
+        print(f"  regression {entry['name']}: K({entry['x']}) {entry['form']}: {terms}; R^2 = {entry['r_squared']:.6g}")
+    if result.get("regression_file"):
+        print(f"  K formulas: {result['regression_file']} in the run folder (use as drag.K: {{from: ..., name: ...}})")
+
+
+def _register_fitk(name: str) -> None:
+    entry = SOLVERS[name]
+
+    def command(
+        fit_file: Path = typer.Argument(..., help="Fit file (YAML).", show_default=False),
+        as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout, nothing else."),
+        force: bool = typer.Option(False, "--force", help="Refit even if the run store has this fit."),
+        runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
+        jobs: int = typer.Option(2, "--jobs", "-j", help="Worker processes for the FSI rows (joblib loky)."),
+    ) -> None:
+        raise typer.Exit(_run(name, fit_file, as_json, force, runs, {"jobs": jobs}))
+
+    app.command(name, help=entry.summary)(command)
 
 
 def _register_built(name: str) -> None:
@@ -157,7 +199,9 @@ def build_app() -> typer.Typer:
     """Register every command of the registry on the app (idempotent)."""
     if not app.registered_commands:
         for name, entry in SOLVERS.items():
-            if entry.runner is not None:
+            if name == "fitk":
+                _register_fitk(name)
+            elif entry.runner is not None:
                 _register_sweep(name)
             else:
                 (_register_built if entry.built else _register_pending)(name)

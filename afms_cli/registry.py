@@ -91,7 +91,8 @@ SOLVERS: dict[str, SolverEntry] = {
                     result_keys=("V_ave_um_s", "y0a_um", "F_a_N", "heading_deg", "body_angle_deg", "periods",
                                  "nfev", "njev", "bars", "period_spread", "beta"),
                     ),
-        SolverEntry("fitk", "Calibrate the CRFT factor K against FSI results (Chapter 4.6-4.7).", issue=5),
+        SolverEntry("fitk", "Calibrate the CRFT factor K against FSI results; K regressions (Chapter 4.6-4.7, Table 4-1).",
+                    runner="afms_cli.fitk:run_fitk", plot="afms_cli.plots.fitk:plot_run"),
         SolverEntry("steer", "Acoustic and magneto-acoustic steering, closed-loop navigation (Sec 4.8).", issue=6),
         SolverEntry("compare-exp", "Materials (DMA/WLF) and experiments against the models (Chapter 5).", issue=7),
     )

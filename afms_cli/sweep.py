@@ -670,8 +670,10 @@ def _case_model(command: str):
     if entry is None or command == "sweep":
         known = ", ".join(name for name, e in SOLVERS.items() if e.solve_point)
         raise CaseError(f"command: '{command}' is not a solver a sweep can run (built: {known})")
-    if not entry.built or entry.case_model is None:
+    if not entry.built:
         raise CaseError(f"command: afms {command} is not built yet (issue #{entry.issue})")
+    if entry.case_model is None:
+        raise CaseError(f"command: afms {command} runs its own file, not a case a sweep can vary")
     return entry.load("case_model")
 
 

@@ -13,6 +13,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import Discriminator, Field, Tag, model_validator
 
+from afms_cli.cases.k_formula import KFormula
 from afms_cli.cases.models import PrescribedHeadMotion, Section
 from afms_cli.cases.quantities import (
     Density,
@@ -100,7 +101,8 @@ class Bar2DDrag(Section):
     """Drag per unit length of the bars: CRFT (Eq 4.12/4.20), classical RFT (Eq 3.20/3.21) or given."""
 
     model: Literal["crft", "rft", "coefficients"] = Field("crft", title="crft, rft or coefficients")
-    K: number() | list[number()] | None = Field(None, title="CRFT factor K: one value, or one per bar")
+    K: number() | list[number()] | KFormula | None = Field(
+        None, title="CRFT factor K: one value, one per bar, or a formula {from: formulas.yaml, name: ...} (Table 4-1)")
     c_par: DragPerLength | list[DragPerLength] | None = Field(None, title="tangent drag per length (coefficients)")
     c_perp: DragPerLength | list[DragPerLength] | None = Field(None, title="normal drag per length (coefficients)")
 
@@ -320,6 +322,12 @@ class Bar2DCase(Section):
             value = getattr(self.drag, name)
             if isinstance(value, list) and len(value) != bars:
                 raise ValueError(f"drag.{name} has {len(value)} values; give one per bar ({bars}) or a single value")
+        formula = self.drag.K if isinstance(self.drag.K, KFormula) else None
+        if formula is not None and formula.second_moment is not None and flagellum.section == "rectangular" \
+                and formula.second_moment != flagellum.second_moment:
+            raise ValueError(f"drag.K: the formula {formula.name or ''} holds for second_moment {formula.second_moment}, "
+                             f"but flagellum.second_moment is {flagellum.second_moment} (K depends on the convention, "
+                             "NOTES.md): refit K under this convention or change flagellum.second_moment")
         if self.head.shape == "cylinder" and self.head.depth is None and flagellum.depth is None:
             raise ValueError("a cylinder head needs head.depth (W_z) when the flagellum is circular")
         if self.head.shape == "cylinder":

@@ -336,9 +336,13 @@ def load_case(source: str | Path | dict, model_cls: type[BaseModel], ignore_sect
     CaseError
         One line per problem, each naming the field.
     """
+    from afms_cli.cases.k_formula import resolve_k_formulas
+
     origin = None if isinstance(source, dict) else str(source)
     raw = copy.deepcopy(source) if isinstance(source, dict) else read_yaml(source)
+    folder = Path(source).parent if origin is not None else Path.cwd()
     try:
+        raw = resolve_k_formulas(raw, folder)
         return _load(raw, model_cls, ignore_sections)
     except CaseError as error:
         raise CaseError(error.problems, source=origin) from None

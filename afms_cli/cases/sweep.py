@@ -44,6 +44,7 @@ from afms_cli.cases.load import (
     format_validation_error,
     read_yaml,
 )
+from afms_cli.cases.k_formula import resolve_k_formulas
 from afms_cli.cases.models import Section
 from afms_cli.errors import CaseError
 
@@ -344,7 +345,7 @@ def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for, result
     except ValidationError as error:
         raise CaseError(format_validation_error(error, model_cls=SweepFile)) from None
     model_cls = model_for(sweep_file.command)
-    base_raw = _base_mapping(sweep_file.base, folder)
+    base_raw = resolve_k_formulas(_base_mapping(sweep_file.base, folder), _base_folder(sweep_file.base, folder))
     for key in EXPANSION_KEYS:
         if key in base_raw:
             raise CaseError(f"base.{key}: a sweep's base case is one case; sweep with 'axes' instead of '{key}'")
@@ -400,6 +401,14 @@ def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for, result
     return Sweep(command=sweep_file.command, title=sweep_file.title, base_raw=base_normal, base=base, axes=axes,
                  combine=sweep_file.combine, optimisation=sweep_file.optimise, parameters=parameters,
                  chunk_points=sweep_file.chunk_points, reports=reports, route=sweep_file.route)
+
+
+def _base_folder(base: str | dict, folder: Path) -> Path:
+    """The folder a base case's own references (K formulas) are relative to."""
+    if isinstance(base, dict):
+        return folder
+    path = Path(base)
+    return (path if path.is_absolute() else folder / path).parent
 
 
 def _base_mapping(base: str | dict, folder: Path) -> dict:

@@ -39,8 +39,9 @@ from scipy.integrate import solve_ivp
 from scipy.linalg.lapack import dposv
 
 from afms_cli.cases.bar2d import Bar2DCase, is_harmonic, is_schedule
+from afms_cli.cases.k_formula import KFormula
 from afms_cli.errors import SolverError
-from afms_cli.physics import bar_joint, bar_joint_full, crft
+from afms_cli.physics import bar_joint, bar_joint_full, crft, k_formulas
 from afms_cli.physics.drag import rft_drag_coefficients
 from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case
 
@@ -194,7 +195,10 @@ def drag_coefficients(case: Bar2DCase, widths: np.ndarray):
     drag, fluid, flagellum = case.drag, case.fluid, case.flagellum
     bars = widths.size
     if drag.model == "crft":
-        K = np.broadcast_to(np.asarray(drag.K, float), (bars,)).copy()
+        if isinstance(drag.K, KFormula):
+            K = np.broadcast_to(formula_K(case, drag.K, widths), (bars,)).copy()
+        else:
+            K = np.broadcast_to(np.asarray(drag.K, float), (bars,)).copy()
         c_par, c_perp = crft.crft_drag_coefficients(fluid.viscosity, flagellum.length, widths, K)  # Eq 4.12/4.20
         return np.asarray(c_par, float), np.asarray(c_perp, float), K
     if drag.model == "rft":
@@ -203,6 +207,25 @@ def drag_coefficients(case: Bar2DCase, widths: np.ndarray):
     c_par = np.broadcast_to(np.asarray(drag.c_par, float), (bars,)).copy()
     c_perp = np.broadcast_to(np.asarray(drag.c_perp, float), (bars,)).copy()
     return c_par, c_perp, None
+
+
+def formula_regressor(case: Bar2DCase, formula: KFormula, widths: np.ndarray) -> np.ndarray:
+    """The regressor of a K formula for this case, in the formula's unit (x / scale).
+
+    alpha: each bar's W_y / L (Sec 4.6, direct-K); lambda: the taper; beta: mu f / E.
+    """
+    if formula.x == "alpha":
+        x = k_formulas.bar_slenderness(widths, case.flagellum.length)
+    elif formula.x == "lambda":
+        x = np.asarray(case.flagellum.taper, float)
+    else:
+        x = np.asarray(case.fluid.viscosity * case.actuation.frequency / case.material.youngs_modulus)
+    return x / formula.scale
+
+
+def formula_K(case: Bar2DCase, formula: KFormula, widths: np.ndarray) -> np.ndarray:
+    """K of each bar from a Table 4-1 formula (one value unless the regressor is alpha)."""
+    return k_formulas.evaluate_form(formula.form, formula_regressor(case, formula, widths), *formula.ordered())
 
 
 def head_drag(case: Bar2DCase) -> tuple[float, float, float | None]:
@@ -596,8 +619,10 @@ def head_force_needed(model: Model, case: Bar2DCase, run: Integration) -> float:
     return amplitude * model.scales.force
 
 
-def solve_amplitude(model: Model, case: Bar2DCase, progress: Callable[[str], None]):
+def solve_amplitude(model: Model, case: Bar2DCase, progress: Callable[[str], None], initial_scale: float = 1.0):
     """Scale the harmonic head force until y0a = target_y0a (secant on log(scale), scipy's root_scalar).
+
+    `initial_scale` is the first scale tried (a calibration that changes K little passes the last one).
 
     Returns
     -------
@@ -618,11 +643,15 @@ def solve_amplitude(model: Model, case: Bar2DCase, progress: Callable[[str], Non
     def mismatch(log_scale: float) -> float:  # in log(scale): the force is never scaled through zero
         return evaluate(math.exp(log_scale))[1].y0a / target - 1.0
 
-    first = evaluate(1.0)[1].y0a
+    first = evaluate(initial_scale)[1].y0a
     if not first > 0:
         raise SolverError("bar2d: the harmonic head force moves the head by 0; cannot solve for target_y0a")
+    if abs(first / target - 1.0) <= case.numerics.target_rtol:
+        run, motion = cache[initial_scale]
+        return run, motion, 1
+    x0 = math.log(initial_scale)
     try:
-        result = root_scalar(mismatch, method="secant", x0=0.0, x1=math.log(target / first),
+        result = root_scalar(mismatch, method="secant", x0=x0, x1=x0 + math.log(target / first),
                              xtol=case.numerics.target_rtol / 10, maxiter=MAX_AMPLITUDE_SOLVES)
         flag = result.flag
     except (OverflowError, ValueError) as error:
@@ -636,10 +665,19 @@ def solve_amplitude(model: Model, case: Bar2DCase, progress: Callable[[str], Non
     return run, motion, len(cache)
 
 
+def force_amplitude(model: Model, case: Bar2DCase, run: Integration) -> float:
+    """F_a in N: |(F_x, F_y)| of the harmonic head force, or what a prescribed head motion needs."""
+    if model.prescribed is not None:
+        return head_force_needed(model, case, run)
+    amplitude = math.hypot(model.force_x.harmonic_amplitude, model.force_y.harmonic_amplitude)
+    return amplitude * abs(run.harmonic_scale) * model.scales.force
+
+
 def describe(case: Bar2DCase) -> str:
     """A one-line description of a case's parameters, for error messages."""
     fl, m, d = case.flagellum, case.material, case.drag
-    drag = f"crft K={d.K}" if d.model == "crft" else d.model
+    K = f"{d.K.form} K({d.K.x}) {d.K.name or ''}".rstrip() if isinstance(d.K, KFormula) else d.K
+    drag = f"crft K={K}" if d.model == "crft" else d.model
     return (f"N={case.numerics.bars}, L={fl.length:g} m, W_y0={fl.width:g} m, lambda={fl.taper:g}, "
             f"head={case.head.shape} R_H={case.head.radius:g} m, E={m.youngs_modulus:g} Pa, eta={m.viscosity:g} Pa s, "
             f"mu={case.fluid.viscosity:g} Pa s, f={case.actuation.frequency:g} Hz, drag {drag}")
@@ -672,11 +710,7 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
         run = integrate(model, case)
         motion = measure(model, case, run)
     f = model.scales.frequency
-    if model.prescribed is not None:
-        F_a = head_force_needed(model, case, run)
-    else:
-        F_a = math.hypot(model.force_x.harmonic_amplitude, model.force_y.harmonic_amplitude) * abs(run.harmonic_scale)
-        F_a *= model.scales.force
+    F_a = force_amplitude(model, case, run)
     samples, bars = case.numerics.samples_per_period, model.bars
     tables = {
         "trajectory": _trajectory_table(model, run),
@@ -715,14 +749,19 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
     for key, value in summary.items():
         if isinstance(value, float) and not math.isfinite(value):
             raise SolverError(f"bar2d produced a non-finite {key}")
-    return PointResult(summary=summary, tables=tables, warnings=_validity(case, model, run, motion))
+    return PointResult(summary=summary, tables=tables, warnings=validity(case, model, run, motion))
 
 
 def _drag_summary(case: Bar2DCase, model: Model) -> dict:
     out = {"model": case.drag.model, "c_par_root_Pa_s": float(model.c_par[0]), "c_perp_root_Pa_s": float(model.c_perp[0]),
            "c_H_N_s_per_m": model.chain.head_drag * model.scales.length * model.scales.viscosity}
     if model.K is not None:
-        out["K"] = [float(k) for k in model.K] if case.drag.K is not None and isinstance(case.drag.K, list) else float(model.K[0])
+        varies = isinstance(case.drag.K, list) or (isinstance(case.drag.K, KFormula) and np.ptp(model.K) > 0)
+        out["K"] = [float(k) for k in model.K] if varies else float(model.K[0])
+    if isinstance(case.drag.K, KFormula):
+        formula = case.drag.K
+        out["K_formula"] = {"name": formula.name, "x": formula.x, "form": formula.form, "source": formula.source,
+                            "second_moment": formula.second_moment}
     if case.flagellum.section == "rectangular":
         out["second_moment"] = case.flagellum.second_moment
     return out
@@ -763,7 +802,7 @@ def _bars_table(model: Model) -> dict:
     return table
 
 
-def _validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) -> list[ValidityWarning]:
+def validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) -> list[ValidityWarning]:
     warnings = []
     fl, fluid = case.flagellum, case.fluid
     slenderness = fl.width / fl.length
@@ -782,6 +821,14 @@ def _validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) -
     if largest > JOINT_ANGLE_BOUND:
         warnings.append(ValidityWarning("bar_resolution", f"neighbouring bars turn by up to {largest:.3g} rad "
                                         f"(> {JOINT_ANGLE_BOUND}): use more bars to resolve the bending"))
+    formula = case.drag.K if isinstance(case.drag.K, KFormula) else None
+    if formula is not None and formula.x_range is not None:
+        x = np.atleast_1d(formula_regressor(case, formula, model.widths))
+        low, high = formula.x_range
+        if x.min() < low * (1 - 1e-9) or x.max() > high * (1 + 1e-9):
+            warnings.append(ValidityWarning("k_formula_range", f"drag.K: {formula.x} / {formula.scale:g} spans "
+                                            f"{x.min():.4g}-{x.max():.4g} here, outside the range the formula "
+                                            f"{formula.name or ''} was fitted over ({low:.4g}-{high:.4g})"))
     if not motion.settled:
         spread = f"varies by {motion.spread:.3g}" if math.isfinite(motion.spread) else "cannot be judged from one period"
         warnings.append(ValidityWarning("unsettled", f"the per-period speed {spread} (settle_rtol "
