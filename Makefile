@@ -54,12 +54,19 @@ reproduce3: chapter3
 	$(PYTHON) reproduction/chapter3.py
 	$(PYTHON) reproduction/chapter3_sweeps.py
 
-# Chapter 4 (grows with issues #5 and #6): the bar-joint model's case files and the Fig 4-7 N study.
+# Chapter 4 (grows with issue #6): the bar-joint model's case files, the Fig 4-7 N study and the K fits
+# against the FSI numbers of the text (configs/fsi/, afms fitk).
 chapter4:
 	$(AFMS) bar2d configs/fig4-2.yaml
 	$(AFMS) bar2d configs/fig4-3.yaml
 	$(AFMS) bar2d configs/sec4-5.yaml
 	$(AFMS) sweep configs/fig4-7.yaml
+	$(AFMS) fitk configs/fsi/fig4-8.yaml
+	$(AFMS) fitk configs/fsi/sec4-2.yaml
+	$(AFMS) fitk configs/fsi/sec4-2-in-plane.yaml
+	$(AFMS) fitk configs/fsi/fig4-12.yaml
+	$(AFMS) fitk configs/fsi/table4-1.yaml
+	$(AFMS) fitk configs/fsi/table5-1.yaml
 
 # Prints each Chapter 4 number of the thesis beside ours (the table kept in REPRODUCTION.md).
 reproduce4: chapter4

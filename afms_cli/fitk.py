@@ -27,6 +27,8 @@ from afms_cli.store import SUMMARY_FILE, RunStore, atomic_write_text, case_key, 
 
 #: The K-formula file a fit writes into its run folder.
 REGRESSION_FILE = "regression.yaml"
+#: Points of each fitted formula's curve in regression_curves.parquet.
+CURVE_POINTS = 200
 
 
 @dataclass(frozen=True)
@@ -320,7 +322,7 @@ def run_fitk(source: str | Path | dict, *, runs_root: str | Path = "runs", force
 def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None]) -> dict:
     """Fit every row, then the shared K and the regressions; the result, tables and formulas of a run."""
     spec = loaded.spec
-    arguments = [(row.case_json, row.V_fsi, row.window, spec.fit.model_dump(mode="json", exclude={"K_formula"}),
+    arguments = [(row.label, row.case_json, row.V_fsi, row.window, spec.fit.model_dump(mode="json", exclude={"K_formula"}),
                   loaded.K_start, loaded.formula, spec.scan.model_dump(mode="json") if spec.scan else None,
                   None if row.trajectory is None else (row.trajectory.t, row.trajectory.r)) for row in loaded.rows]
     if arguments:
@@ -361,22 +363,39 @@ def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None]) -
     return {"result": result, "tables": tables, "formulas": formulas, "warnings": warnings}
 
 
-def fit_row(case_json: dict, V_fsi: float, window, fit: dict, K_start: float, formula: dict | None,
+def fit_row(label: str, case_json: dict, V_fsi: float, window, fit: dict, K_start: float, formula: dict | None,
             scan: dict | None, trajectory) -> dict:
-    """Fit one FSI row (a joblib task: plain arguments in, plain values out)."""
+    """Fit one FSI row (a joblib task: plain arguments in, plain values out).
+
+    Raises
+    ------
+    SolverError
+        Naming the row and the case's parameters.
+    """
+    from afms_cli.cases.bar2d import Bar2DCase
+    from afms_cli.solvers.bar2d import describe
+
+    case = Bar2DCase.model_validate(case_json)
+    try:
+        return _fit_row(case, V_fsi, window, fit, K_start, formula, scan, trajectory)
+    except SolverError as error:
+        raise SolverError(f"fitk, FSI case {label!r}: {error}" + ("" if "[N=" in str(error) else f" [{describe(case)}]")) from None
+
+
+def _fit_row(case, V_fsi: float, window, fit: dict, K_start: float, formula: dict | None, scan: dict | None,
+             trajectory) -> dict:
     import numpy as np
 
-    from afms_cli.cases.bar2d import Bar2DCase
     from afms_cli.cases.k_formula import KFormula
     from afms_cli.physics.k_formulas import position_error
     from afms_cli.solvers import fitk
+    from afms_cli.units import round_significant
 
-    case = Bar2DCase.model_validate(case_json)
     curve = fitk.VelocityOfK(case, tuple(window))
     bracket = tuple(fit["bracket"]) if fit.get("bracket") else None
     outcome = fitk.fit_K(curve, V_fsi, K_start, fit["v_rtol"], fit["max_solves"], bracket)
     answer: dict[str, Any] = {
-        "K": outcome.K, "V_fsi_um_s": V_fsi * 1e6, "V_model_um_s": outcome.V * 1e6, "rel_error": outcome.rel_error,
+        "K": outcome.K, "V_fsi_um_s": round_significant(V_fsi * 1e6), "V_model_um_s": outcome.V * 1e6, "rel_error": outcome.rel_error,
         "solves": outcome.solves, "converged": outcome.converged, "message": outcome.message,
         "bracket": list(outcome.bracket) if outcome.bracket else None, "scale": curve.scale,
         "second_moment": case.flagellum.second_moment if case.flagellum.section == "rectangular" else None,
@@ -508,7 +527,7 @@ def _tables(answers: list[dict], points: dict, regressions: list[dict]) -> dict:
 
     tables: dict[str, dict] = {}
     if answers:
-        fits: dict[str, list] = {}
+        rows = []
         for answer in answers:
             entry = _fit_entry(answer)
             row = {key: value for key, value in entry.items() if not isinstance(value, (dict, list))}
@@ -519,11 +538,9 @@ def _tables(answers: list[dict], points: dict, regressions: list[dict]) -> dict:
                 row["rel_error_direct"] = answer["direct"]["rel_error"]
                 row["V_rft_um_s"] = answer["direct"]["V_rft_um_s"]
                 row["rel_error_rft"] = answer["direct"]["rft_rel_error"]
-            for key in row:
-                fits.setdefault(key, [])
-            for key in fits:
-                fits[key].append(row.get(key))
-        tables["fits"] = {key: _column(values) for key, values in fits.items()}
+            rows.append(row)
+        keys = list(dict.fromkeys(key for row in rows for key in row))
+        tables["fits"] = {key: _column([row.get(key) for row in rows]) for key in keys}
         evaluations: dict[str, list] = {"case": [], "K": [], "V_model_um_s": [], "V_fsi_um_s": [], "rel_error": [],
                                         "y0a_um": [], "F_a_N": [], "integrations": [], "stage": []}
         for answer in answers:
@@ -559,20 +576,25 @@ def _tables(answers: list[dict], points: dict, regressions: list[dict]) -> dict:
             tables["trajectories"] = {key: _column(values) for key, values in columns.items()}
     if regressions:
         tables["regression_points"] = {key: _column(values) for key, values in points.items()}
-        rows: dict[str, list] = {"name": [], "x": [], "form": [], "scale": [], "coefficient": [], "value": [],
-                                 "uncertainty": [], "r_squared": [], "points": []}
+        coefficients: dict[str, list] = {"name": [], "x": [], "form": [], "scale": [], "coefficient": [], "value": [],
+                                         "uncertainty": [], "r_squared": [], "points": []}
         for entry in regressions:
             for name, value in entry["coefficients"].items():
-                rows["name"].append(entry["name"])
-                rows["x"].append(entry["x"])
-                rows["form"].append(entry["form"])
-                rows["scale"].append(entry["scale"])
-                rows["coefficient"].append(name)
-                rows["value"].append(value)
-                rows["uncertainty"].append(entry["uncertainty"][name])
-                rows["r_squared"].append(entry["r_squared"])
-                rows["points"].append(entry["points"])
-        tables["regression"] = {key: _column(values) for key, values in rows.items()}
+                row = {"name": entry["name"], "x": entry["x"], "form": entry["form"], "scale": entry["scale"],
+                       "coefficient": name, "value": value, "uncertainty": entry["uncertainty"][name],
+                       "r_squared": entry["r_squared"], "points": entry["points"]}
+                for key, item in row.items():
+                    coefficients[key].append(item)
+        tables["regression"] = {key: _column(values) for key, values in coefficients.items()}
+        from afms_cli.physics.k_formulas import evaluate_form
+
+        curves: dict[str, list] = {"name": [], "x": [], "K": []}
+        for entry in regressions:  # the fitted formula over its range, for the plots (which never compute)
+            x = np.linspace(*entry["x_range"], CURVE_POINTS)
+            curves["name"].extend([entry["name"]] * x.size)
+            curves["x"].extend(x.tolist())
+            curves["K"].extend(evaluate_form(entry["form"], x, *entry["coefficients"].values()).tolist())
+        tables["regression_curves"] = {key: _column(values) for key, values in curves.items()}
     return tables
 
 

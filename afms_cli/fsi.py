@@ -36,8 +36,10 @@ UNIT_SUFFIXES = {
     "N_m": "N*m", "uN_m": "uN*m", "nN_m": "nN*m",
     "kg_m3": "kg/m^3", "deg": "deg", "rad": "rad",
 }
-#: Columns of a table that are not case parameters.
+#: Columns of a table that are not case parameters (the velocity may be in any speed unit: V_ave_mm_s).
 LABEL_COLUMN, VELOCITY_COLUMN, TRAJECTORY_COLUMN = "case", "V_ave_um_s", "trajectory"
+VELOCITY_SYMBOL = "V_ave"
+DIMENSION_NAMES = {"[time]": "time", "[length]": "length", "[length] / [time]": "speed"}
 #: The columns of a time series (symbol and the dimension its unit must have).
 SERIES_COLUMNS = (("t", "[time]"), ("x", "[length]"), ("y", "[length]"))
 
@@ -143,7 +145,7 @@ def _unit_of(path: Path, column: str, dimension: str | None) -> str | None:
                        f"known suffixes: {', '.join(UNIT_SUFFIXES)})")
     registry = unit_registry()
     if str(registry.Quantity(1.0, unit).dimensionality) != dimension:
-        raise _problem(path, None, column, f"its unit {unit} is not a {dimension.strip('[]')}")
+        raise _problem(path, None, column, f"its unit {unit} is not a {DIMENSION_NAMES[dimension]}")
     return unit
 
 
@@ -167,21 +169,23 @@ def read_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> F
     header, body = _read_rows(path)
     if LABEL_COLUMN not in header:
         raise _problem(path, None, LABEL_COLUMN, "missing (each row needs a case label)")
-    has_velocity, has_trajectory = VELOCITY_COLUMN in header, TRAJECTORY_COLUMN in header
+    velocity_column = next((name for name in header if column_unit(name)[0] == VELOCITY_SYMBOL
+                            and name not in columns), VELOCITY_COLUMN)
+    has_velocity, has_trajectory = velocity_column in header, TRAJECTORY_COLUMN in header
     if not (has_velocity or has_trajectory):
         raise _problem(path, None, VELOCITY_COLUMN, f"missing (give the measured {VELOCITY_COLUMN} or a "
                        f"{TRAJECTORY_COLUMN} column naming time-series files)")
     for column in columns:
         if column not in header:
             raise _problem(path, None, column, f"missing (the fit file maps it to {columns[column]})")
-    known = {LABEL_COLUMN, VELOCITY_COLUMN, TRAJECTORY_COLUMN, *columns, *ignore}
+    known = {LABEL_COLUMN, velocity_column, TRAJECTORY_COLUMN, *columns, *ignore}
     for column in header:
         if column not in known:
             raise _problem(path, None, column, "not mapped to a case parameter: add it to fsi.columns "
                            "(column: case.path) or to fsi.ignore_columns")
     units = {column: _unit_of(path, column, None) for column in columns}
     if has_velocity:
-        _unit_of(path, VELOCITY_COLUMN, "[length] / [time]")
+        _unit_of(path, velocity_column, "[length] / [time]")
     rows, labels = [], set()
     for number, cells in enumerate(body, start=1):
         cell = dict(zip(header, cells))
@@ -201,17 +205,17 @@ def read_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> F
             value = _number(path, number, column, cell[column])
             parameters[column] = f"{value!r} {units[column]}" if units[column] else f"{value!r}"
         V_ave, trajectory = None, None
-        if has_velocity and cell[VELOCITY_COLUMN]:
-            V_ave = _number(path, number, VELOCITY_COLUMN, cell[VELOCITY_COLUMN]) * _to_si(VELOCITY_COLUMN)
+        if has_velocity and cell[velocity_column]:
+            V_ave = _number(path, number, velocity_column, cell[velocity_column]) * _to_si(velocity_column)
             if not V_ave > 0:
-                raise _problem(path, number, VELOCITY_COLUMN, "must be > 0 (K is fitted to a speed)")
+                raise _problem(path, number, velocity_column, "must be > 0 (K is fitted to a speed)")
         if has_trajectory and cell[TRAJECTORY_COLUMN]:
             trajectory = Path(cell[TRAJECTORY_COLUMN])
             trajectory = trajectory if trajectory.is_absolute() else path.parent / trajectory
             if not trajectory.is_file():
                 raise _problem(path, number, TRAJECTORY_COLUMN, f"no such file: {trajectory}")
         if (V_ave is None) == (trajectory is None):
-            raise _problem(path, number, VELOCITY_COLUMN, f"give exactly one of {VELOCITY_COLUMN} and "
+            raise _problem(path, number, velocity_column, f"give exactly one of {velocity_column} and "
                            f"{TRAJECTORY_COLUMN} in each row")
         rows.append(FsiRow(label, number, parameters, V_ave, trajectory))
     return FsiTable(path, rows, dict(columns))

@@ -19,13 +19,19 @@ def make_targets():
 
 
 def test_every_case_file_is_run_by_a_make_target():
-    listed = {Path(path).name for _, path in make_targets()}
-    shipped = {path.name for path in CONFIGS.glob("*.yaml")}
+    listed = {path for _, path in make_targets()}
+    shipped = {str(path.relative_to(REPO)) for path in [*CONFIGS.glob("*.yaml"), *(CONFIGS / "fsi").glob("*.yaml")]}
     assert shipped == listed
 
 
 @pytest.mark.parametrize("command, path", make_targets())
 def test_every_case_file_validates(command, path):
+    if command == "fitk":
+        from afms_cli.fitk import load_fit
+
+        loaded = load_fit(REPO / path)
+        assert loaded.rows or loaded.spec.regression
+        return
     if command == "sweep":
         from afms_cli.cases.sweep import load_sweep
 

@@ -81,9 +81,8 @@ def _k_scan(folder: Path, result: dict) -> str | None:
 
 
 def _regression(folder: Path, result: dict) -> str:
-    from afms_cli.physics.k_formulas import evaluate_form
-
     points = read_table(folder / "regression_points.parquet")
+    curves = read_table(folder / "regression_curves.parquet")
     entries = result.get("regression", [])[:MAX_PANELS]
     columns = min(3, len(entries))
     rows = math.ceil(len(entries) / columns)
@@ -94,10 +93,8 @@ def _regression(folder: Path, result: dict) -> str:
     for ax, entry in zip(axes, entries):
         mine = points[points["name"] == entry["name"]]
         ax.plot(mine["x"], mine["K"], "o", ms=4, label="K values")
-        low, high = entry["x_range"]
-        x = np.linspace(low, high, 200)
-        K = evaluate_form(entry["form"], x, *entry["coefficients"].values())
-        ax.plot(x, K, "-", label=f"{entry['form']} fit, R^2 = {entry['r_squared']:.4g}")
+        curve = curves[curves["name"] == entry["name"]]
+        ax.plot(curve["x"], curve["K"], "-", label=f"{entry['form']} fit, R^2 = {entry['r_squared']:.4g}")
         unit = "" if entry["scale"] == 1 else f" / {entry['scale']:g}"
         ax.set_xlabel(f"{entry['x']}{unit}")
         ax.set_ylabel("K")

@@ -188,8 +188,13 @@ def fit_K(curve: VelocityOfK, V_target: float, K_start: float, v_rtol: float, ma
             if g_low * g_high > 0:
                 raise SolverError(f"fitk: no K in [{K_LIMITS[0]:g}, {K_LIMITS[1]:g}] brings V_CRFT to "
                                   f"V_FSI = {V_target * 1e6:.6g} um/s ({_tried(curve, first, V_target)})")
-        K = brentq(g, low, high, xtol=1e-12, rtol=4 * np.finfo(float).eps, maxiter=max_solves)
-        return outcome(K, (low, high), False, "brentq converged in K before V reached v_rtol")
+        # K to v_rtol / 10 (V moves by about as much as K, in relative terms, near the root)
+        K = brentq(g, low, high, xtol=v_rtol / 10, rtol=max(v_rtol / 10, 4 * np.finfo(float).eps), maxiter=max_solves)
+        reached = outcome(K, (low, high), False, "")
+        return FitOutcome(reached.K, reached.V, reached.rel_error, reached.solves, reached.bracket, False,
+                          f"K converged (to {v_rtol / 10:g}) with |V_CRFT / V_FSI - 1| = {abs(reached.rel_error):.2g} "
+                          f"above v_rtol {v_rtol:g}: V_CRFT(K) is only as smooth as the integration "
+                          "(numerics.rtol); loosen v_rtol or tighten numerics.rtol")
     except _Reached as reached:
         found = (low, high) if "high" in locals() and "low" in locals() else None
         return outcome(reached.K, found, True, f"|V_CRFT / V_FSI - 1| < {v_rtol:g}")

@@ -1,0 +1,271 @@
+"""afms fitk (Sec 4.6-4.7, Table 4-1): kernels against closed forms, the regression against known
+coefficients, the K search's round trip (bar2d output written as FSI CSVs in both forms and fitted back),
+its cost, shared and per-bar modes, K formulas in bar2d cases."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from afms_cli import api
+from afms_cli.cases.bar2d import Bar2DCase
+from afms_cli.cases.load import load_case
+from afms_cli.errors import CaseError, SolverError
+from afms_cli.physics import k_formulas
+from afms_cli.solvers import fitk
+from tests.conftest import CONFIGS
+
+#: A cheap uniform headless swimmer (Sec 4.2's, coarse): ~0.03 s per bar2d integration.
+CHEAP = {
+    "fluid": {"viscosity": "0.1 Pa*s"},
+    "head": {"shape": "none"},
+    "flagellum": {"length": "200 um", "section": "rectangular", "width": "12 um", "depth": "40 um",
+                  "second_moment": "out_of_plane"},
+    "material": {"youngs_modulus": "10 MPa", "viscosity": "10 Pa*s"},
+    "drag": {"model": "crft", "K": 2.5},
+    "actuation": {"frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN", "phase": "0 deg"}},
+    "numerics": {"bars": 8, "periods": 6, "velocity_periods": 2},
+}
+#: The K the synthetic "FSI" data are made with.
+K_TRUE = 2.5
+COLUMNS = {"L_um": "flagellum.length", "f_Hz": "actuation.frequency", "Fa_uN": "actuation.force_y.amplitude"}
+
+
+# ------------------------------------------------------------------------------------------ kernels
+
+
+def test_forms_against_hand_values():
+    assert k_formulas.evaluate_form("linear", 0.06, -204.0, 15.32) == pytest.approx(3.08)
+    # Table 4-1's beta rows at the Fig 4-3 swimmer (beta = 10 in units of 1e-6) give Sec 4.7's K ~ 5.2
+    assert k_formulas.evaluate_form("rational", 10.0, 0.036, 2.40, 24.5, 0.12) == pytest.approx(52.1 / 10.12)
+    with pytest.raises(ValueError):
+        k_formulas.evaluate_form("cubic", 1.0, 1.0)
+
+
+@pytest.mark.parametrize("form, truth", [("linear", (72.0, -0.5)), ("rational", (0.036, 2.40, 24.5, 0.12))])
+def test_initial_coefficients_are_exact_for_exact_data(form, truth):
+    x = np.linspace(5.0, 70.0, 7) if form == "rational" else np.linspace(0.05, 0.07, 5)
+    K = k_formulas.evaluate_form(form, x, *truth)
+    np.testing.assert_allclose(k_formulas.initial_coefficients(form, x, K), truth, rtol=1e-8)
+
+
+def test_r_squared_limits():
+    y = np.array([1.0, 2.0, 4.0])
+    assert k_formulas.r_squared(y, y) == 1.0
+    assert k_formulas.r_squared(y, np.full(3, y.mean())) == pytest.approx(0.0)
+
+
+def test_window_velocity_of_a_straight_path():
+    t = np.linspace(0.0, 2.0, 41)
+    speed, heading = k_formulas.window_velocity(t, 3.0 * t, -4.0 * t, 0.5, 1.5)
+    assert speed == pytest.approx(5.0)
+    assert heading == pytest.approx(np.arctan2(-4.0, 3.0))
+
+
+def test_position_error_of_shifted_and_identical_paths():
+    t = np.linspace(0.0, 1.0, 11)
+    path = np.column_stack([t, t**2])
+    np.testing.assert_allclose(k_formulas.position_error(t, path, t, path + 7.0, 2.0), 0.0, atol=1e-15)  # origins removed
+    stretched = np.column_stack([2 * t, t**2])
+    np.testing.assert_allclose(k_formulas.position_error(t, stretched, t, path, 2.0), t / 2.0)
+
+
+# ----------------------------------------------------------------------------------------- regression
+
+
+@pytest.mark.parametrize("form, truth, x", [
+    ("linear", (72.0, -0.5), np.linspace(0.05, 0.07, 12)),
+    ("rational", (0.036, 2.40, 24.5, 0.12), np.linspace(5.0, 70.0, 15)),
+])
+def test_regression_recovers_known_coefficients_within_their_uncertainty(rng, form, truth, x):
+    noise = 0.02
+    K = k_formulas.evaluate_form(form, x, *truth) + rng.normal(0.0, noise, x.size)
+    fitted = fitk.regress(form, x, K)
+    for name, value in zip(("a", "b", "c", "d"), truth):
+        assert abs(fitted.coefficients[name] - value) < 4 * fitted.uncertainty[name], name
+    assert 0.9 < fitted.r_squared <= 1.0
+    assert fitted.points == x.size and fitted.x_range == (x.min(), x.max())
+
+
+def test_regression_needs_enough_points_and_spread():
+    with pytest.raises(SolverError, match="at least 4"):
+        fitk.regress("rational", [1.0, 2.0, 3.0], [1.0, 2.0, 3.0])
+    with pytest.raises(SolverError, match="same regressor"):
+        fitk.regress("linear", [1.0, 1.0, 1.0], [1.0, 2.0, 3.0])
+
+
+def test_table4_1_regression_gives_the_published_coefficients_back(tmp_path):
+    run = api.fitk(CONFIGS / "fsi" / "table4-1.yaml", runs_root=tmp_path)
+    published = {f["name"]: f for f in yaml.safe_load((CONFIGS / "k-formulas" / "table4-1.yaml").read_text())["formulas"]}
+    assert len(run.result["regression"]) == len(published) == 11
+    for entry in run.result["regression"]:
+        for name, value in published[entry["name"]]["coefficients"].items():
+            assert entry["coefficients"][name] == pytest.approx(value, rel=1e-6, abs=1e-9), (entry["name"], name)
+        assert entry["r_squared"] == pytest.approx(1.0)
+    written = yaml.safe_load((run.run_dir / "regression.yaml").read_text())
+    assert written["afms"] == "k-formulas" and len(written["formulas"]) == 11
+    assert (run.run_dir / "k_regression.png").is_file()
+
+
+# ---------------------------------------------------------------------------- the round trip (both forms)
+
+
+def synthetic_fsi(tmp_path: Path, case: dict, label: str = "synthetic", with_series: bool = True):
+    """bar2d at K_TRUE, written as an FSI table row (V_ave) and a time series; returns the run."""
+    run = api.bar2d(case, runs_root=tmp_path / "truth")
+    trajectory = run.table("trajectory")
+    if with_series:
+        series = trajectory[["t_s", "x_um", "y_um"]].copy()
+        series["x_um"] += 123.0  # an FSI export need not start at the origin
+        series.to_csv(tmp_path / f"{label}-head.csv", index=False)
+    return run
+
+
+def fit_file(tmp_path: Path, rows: list[str], base: dict, **fit) -> Path:
+    (tmp_path / "fsi.csv").write_text("case,L_um,f_Hz,Fa_uN,V_ave_um_s,trajectory\n" + "\n".join(rows) + "\n")
+    spec = {"base": base, "fsi": {"table": "fsi.csv", "columns": COLUMNS}, "fit": {"K_start": 1.5, "v_rtol": 1e-5, **fit}}
+    path = tmp_path / "fit.yaml"
+    path.write_text(yaml.safe_dump(spec))
+    return path
+
+
+def test_round_trip_recovers_K_from_both_csv_forms(tmp_path):
+    truth = synthetic_fsi(tmp_path, CHEAP)
+    V = truth.result["V_ave_um_s"]
+    rows = [f"table-form,200,1000,2.7,{V!r},", "series-form,200,1000,2.7,,synthetic-head.csv"]
+    run = api.fitk(fit_file(tmp_path, rows, CHEAP), runs_root=tmp_path / "runs", jobs=1)
+    fits = {fit["case"]: fit for fit in run.result["fits"]}
+    for label in ("table-form", "series-form"):
+        assert fits[label]["K"] == pytest.approx(K_TRUE, rel=1e-3), label
+        assert abs(fits[label]["rel_error"]) < 1e-5
+        assert fits[label]["drag"] == "crft" and fits[label]["second_moment"] == "out_of_plane"
+    assert fits["series-form"]["V_fsi_um_s"] == pytest.approx(V, rel=1e-9)  # the same window of periods
+    assert fits["series-form"]["max_position_error"] < 1e-4  # the model retraces the "FSI" path
+    assert fits["table-form"]["solves"] <= 8  # cost guard: bracket + brentq
+    for name in ("fits", "evaluations", "trajectories"):
+        assert not run.table(name).empty, name
+    assert (run.run_dir / "trajectory_comparison.png").is_file()
+
+
+def test_round_trip_with_the_amplitude_solved_for(tmp_path):
+    case = copy.deepcopy(CHEAP)
+    case["actuation"]["target_y0a"] = "20 um"
+    truth = synthetic_fsi(tmp_path, case, with_series=False)
+    rows = [f"amplitude,200,1000,2.7,{truth.result['V_ave_um_s']!r},"]
+    base = copy.deepcopy(case)
+    base["actuation"]["force_y"]["amplitude"] = "2 uN"  # a different first guess than the truth's
+    run = api.fitk(fit_file(tmp_path, rows, base, v_rtol=1e-4), runs_root=tmp_path / "runs", jobs=1)
+    fit = run.result["fits"][0]
+    assert fit["K"] == pytest.approx(K_TRUE, rel=1e-3)
+    assert fit["y0a_um"] == pytest.approx(20.0, rel=1e-4)
+
+
+def test_shared_K_of_two_rows_made_with_one_K(tmp_path):
+    rows = []
+    for label, amplitude in (("weak", "2.0"), ("strong", "3.0")):
+        case = copy.deepcopy(CHEAP)
+        case["actuation"]["force_y"]["amplitude"] = f"{amplitude} uN"
+        truth = synthetic_fsi(tmp_path, case, with_series=False)
+        rows.append(f"{label},200,1000,{amplitude},{truth.result['V_ave_um_s']!r},")
+    path = fit_file(tmp_path, rows, CHEAP, mode="shared", v_rtol=1e-5)
+    run = api.fitk(path, runs_root=tmp_path / "runs", jobs=2)
+    assert run.result["shared"]["K"] == pytest.approx(K_TRUE, rel=1e-3)
+    assert run.result["shared"]["rms_rel_error"] < 1e-4
+    for fit in run.result["fits"]:
+        assert fit["K"] == pytest.approx(K_TRUE, rel=1e-3)
+
+
+def test_V_of_K_is_smooth_to_the_integrators_noise():
+    """V_CRFT(K) jitters at ~1e-5 relative (LSODA's step choices change with K), which bounds v_rtol."""
+    curve = fitk.VelocityOfK(Bar2DCase.model_validate(CHEAP), (4.0, 6.0))
+    K = K_TRUE + np.linspace(-1e-4, 1e-4, 5)
+    V = np.array([curve(k) for k in K])
+    slope = np.polyfit(K, V, 1)
+    jitter = np.abs(V - np.polyval(slope, K)).max() / V.mean()
+    assert jitter < 1e-4
+    assert slope[0] > 0  # V rises with K here (c_perp grows faster than c_par, Eq 4.12/4.20)
+
+
+def test_no_bracket_is_said_with_the_Ks_tried(tmp_path):
+    case = Bar2DCase.model_validate(CHEAP)
+    curve = fitk.VelocityOfK(case, (4.0, 6.0))
+    with pytest.raises(SolverError, match="one sign over the bracket"):
+        fitk.fit_K(curve, 1e-12, 1.0, 1e-4, 10, bracket=(0.0, 3.0))
+    curve = fitk.VelocityOfK(case, (4.0, 6.0))
+    with pytest.raises(SolverError, match="no K within 6 solves"):
+        fitk.fit_K(curve, 1e-12, 1.0, 1e-4, 6)
+
+
+def test_direct_K_gives_each_bar_the_K_of_its_slenderness():
+    case = copy.deepcopy(CHEAP)
+    case["flagellum"]["taper"] = 0.5
+    validated = Bar2DCase.model_validate(case)
+    formula = load_case({**case, "drag": {"model": "crft", "K": {"from": str(CONFIGS / "k-formulas" / "table4-1.yaml"),
+                                                                   "name": "fig4-10-RH20-Wz20"}}}, Bar2DCase).points[0].case.drag.K
+    K = fitk.direct_K(validated, formula)
+    widths = 12.0 * (1 - 0.5 * np.arange(8) / 8)  # Eq 4.39 at each bar's proximal end, um
+    np.testing.assert_allclose(K, 72.0 * widths / 200.0 - 0.5)
+
+
+# ----------------------------------------------------------------------------- K formulas in bar2d cases
+
+
+def with_formula(name: str, **changes) -> dict:
+    case = copy.deepcopy(CHEAP)
+    case["drag"] = {"model": "crft", "K": {"from": str(CONFIGS / "k-formulas" / "table4-1.yaml"), "name": name}}
+    for path, value in changes.items():
+        section, key = path.split(".")
+        case[section][key] = value
+    return case
+
+
+def test_bar2d_with_a_formula_equals_the_K_it_gives(tmp_path):
+    taper = 0.5
+    by_formula = api.bar2d(with_formula("fig4-12-taper", **{"flagellum.taper": taper}), runs_root=tmp_path)
+    plain = copy.deepcopy(CHEAP)
+    plain["flagellum"]["taper"] = taper
+    plain["drag"]["K"] = -1.29 * taper + 6.43
+    by_value = api.bar2d(plain, runs_root=tmp_path)
+    assert by_formula.result["V_ave_um_s"] == pytest.approx(by_value.result["V_ave_um_s"], rel=1e-9)
+    assert by_formula.result["drag"]["K_formula"]["name"] == "fig4-12-taper"
+    assert by_formula.case_hash != by_value.case_hash
+
+
+def test_a_formula_is_refused_under_the_other_convention():
+    with pytest.raises(CaseError, match="holds for second_moment out_of_plane"):
+        load_case(with_formula("fig4-12-taper", **{"flagellum.second_moment": "in_plane"}), Bar2DCase)
+
+
+def test_a_formula_reference_must_name_one_formula(tmp_path):
+    case = with_formula("fig4-12-taper")
+    case["drag"]["K"].pop("name")
+    with pytest.raises(CaseError, match="holds 11 formulas; name one"):
+        load_case(case, Bar2DCase)
+    case["drag"]["K"]["name"] = "no-such"
+    with pytest.raises(CaseError, match="no formula 'no-such'"):
+        load_case(case, Bar2DCase)
+
+
+def test_the_run_key_follows_the_formula_content_not_the_file_name(tmp_path):
+    source = yaml.safe_load((CONFIGS / "k-formulas" / "table4-1.yaml").read_text())
+    copy_path = tmp_path / "copy.yaml"
+    copy_path.write_text(yaml.safe_dump(source))
+    case = with_formula("fig4-12-taper")
+    original = load_case(case, Bar2DCase)
+    case["drag"]["K"]["from"] = str(copy_path)
+    copied = load_case(case, Bar2DCase)
+    drop = lambda identity: {**identity, "drag": {**identity["drag"], "K": {**identity["drag"]["K"], "source": None}}}
+    assert drop(original.identity()) == drop(copied.identity())
+    source["formulas"][7]["coefficients"]["b"] = 6.0
+    copy_path.write_text(yaml.safe_dump(source))
+    changed = load_case(case, Bar2DCase)
+    assert changed.identity() != copied.identity()
+
+
+def test_a_formula_outside_its_range_warns(tmp_path):
+    run = api.bar2d(with_formula("fig4-12-taper"), runs_root=tmp_path)  # lambda = 0 < 0.1
+    assert any(w["bound"] == "k_formula_range" for w in run.warnings)
