@@ -77,6 +77,7 @@ bench:
 	$(PYTHON) benchmarks/bench_cli.py
 	$(PYTHON) benchmarks/bench_sweep.py
 	$(PYTHON) benchmarks/bench_bar2d.py
+	$(PYTHON) benchmarks/bench_fitk.py
 
 clean-runs:
 	rm -rf runs

@@ -391,7 +391,7 @@ def _fit_row(case, V_fsi: float, window, fit: dict, K_start: float, formula: dic
     from afms_cli.solvers import fitk
     from afms_cli.units import round_significant
 
-    curve = fitk.VelocityOfK(case, tuple(window))
+    curve = fitk.VelocityOfK(case, tuple(window), fit["v_rtol"])
     bracket = tuple(fit["bracket"]) if fit.get("bracket") else None
     outcome = fitk.fit_K(curve, V_fsi, K_start, fit["v_rtol"], fit["max_solves"], bracket)
     answer: dict[str, Any] = {
@@ -454,7 +454,8 @@ def _shared(loaded: LoadedFit, answers: list[dict]) -> dict:
 
     curves = []
     for row, answer in zip(loaded.rows, answers):
-        curve = fitk.VelocityOfK(Bar2DCase.model_validate(row.case_json), tuple(row.window), scale=answer["scale"])
+        curve = fitk.VelocityOfK(Bar2DCase.model_validate(row.case_json), tuple(row.window), loaded.spec.fit.v_rtol,
+                                 scale=answer["scale"])
         curves.append(curve)
     spec = loaded.spec.fit
     outcome = fitk.fit_shared(curves, [row.V_fsi for row in loaded.rows], [a["K"] for a in answers],

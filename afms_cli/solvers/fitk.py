@@ -29,6 +29,8 @@ from afms_cli.solvers import bar2d
 
 #: The K a search may reach (the series of Eq 4.12/4.20 is positive for every K; Chapter 5 uses up to 177).
 K_LIMITS = (-100.0, 1000.0)
+#: The head amplitude is solved to v_rtol / AMPLITUDE_MARGIN (V ~ y0a^2 doubles its error).
+AMPLITUDE_MARGIN = 4.0
 #: First step of a bracket search: max(MIN_STEP, STEP_FRACTION |K_start|).
 MIN_STEP, STEP_FRACTION = 0.5, 0.25
 
@@ -63,14 +65,31 @@ class VelocityOfK:
 
     case: Bar2DCase
     window: tuple[float, float]
+    v_rtol: float | None = None
     evaluations: list[Evaluation] = field(default_factory=list)
     runs: dict = field(default_factory=dict)
     scale: float = 1.0
+    scales: dict = field(default_factory=dict)
+
+    def _predicted_scale(self, K: float) -> float:
+        """The head-force scale for K, interpolated in log(scale) from the two nearest Ks solved (else the last)."""
+        if len(self.scales) < 2:
+            return self.scale
+        (K1, s1), (K2, s2) = sorted(self.scales.items(), key=lambda item: abs(item[0] - K))[:2]
+        log_scale = math.log(s1) + (math.log(s2) - math.log(s1)) * (K - K1) / (K2 - K1)
+        return math.exp(float(np.clip(log_scale, math.log(s1) - 1.0, math.log(s1) + 1.0)))  # never a wild guess
 
     def case_with(self, K) -> Bar2DCase:
-        """The case with drag K replaced (a number, or one per bar)."""
+        """The case with drag K replaced (a number, or one per bar).
+
+        With v_rtol, the head amplitude is solved to v_rtol / 4 at most: V ~ y0a^2 (Sec 3.9), so an
+        amplitude error e moves V by 2e.
+        """
         drag = self.case.drag.model_copy(update={"K": K})
-        return self.case.model_copy(update={"drag": drag})
+        update = {"drag": drag}
+        if self.v_rtol is not None and self.case.numerics.target_rtol > self.v_rtol / AMPLITUDE_MARGIN:
+            update["numerics"] = self.case.numerics.model_copy(update={"target_rtol": self.v_rtol / AMPLITUDE_MARGIN})
+        return self.case.model_copy(update=update)
 
     def __call__(self, K, stage: str = "search") -> float:
         """V in m/s at K (a float, or a per-bar array for direct-K)."""
@@ -81,8 +100,11 @@ class VelocityOfK:
         with bar2d.naming_the_case("fitk", bar2d.describe(case)):
             model = bar2d.build_model(case)
             if case.actuation.target_y0a is not None:
-                run, motion, integrations = bar2d.solve_amplitude(model, case, _quiet, initial_scale=self.scale)
+                first = self._predicted_scale(key) if isinstance(key, float) else self.scale
+                run, motion, integrations = bar2d.solve_amplitude(model, case, _quiet, initial_scale=first)
                 self.scale = run.harmonic_scale
+                if isinstance(key, float):
+                    self.scales[key] = run.harmonic_scale
             else:
                 run = bar2d.integrate(model, case)
                 motion, integrations = bar2d.measure(model, case, run), 1
