@@ -355,12 +355,21 @@ def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None]) -
     conventions = sorted({fit["second_moment"] for fit in fits if fit.get("second_moment")})
     result["second_moment"] = conventions[0] if len(conventions) == 1 else (conventions or None)
     tables = _tables(answers, points_table, regressions)
-    warnings = [{"bound": "fit_not_converged", "message": f"{a['case']}: {a['message']}", "points": 1}
-                for a in answers if not a["converged"]]
-    for answer in answers:
-        for warning in answer["warnings"]:
-            warnings.append({**warning, "message": f"{answer['case']}: {warning['message']}", "points": 1})
+    warnings = _warnings(answers)
     return {"result": result, "tables": tables, "formulas": formulas, "warnings": warnings}
+
+
+def _warnings(answers: list[dict]) -> list[dict]:
+    """Each warning once, naming the FSI cases that raised it ('points': how many)."""
+    seen: dict[tuple, list] = {}
+    for answer in answers:
+        raised = list(answer["warnings"])
+        if not answer["converged"]:
+            raised.append({"bound": "fit_not_converged", "message": answer["message"]})
+        for warning in raised:
+            seen.setdefault((warning["bound"], warning["message"]), []).append(answer["case"])
+    return [{"bound": bound, "message": f"{', '.join(cases)}: {message}", "points": len(cases)}
+            for (bound, message), cases in seen.items()]
 
 
 def fit_row(label: str, case_json: dict, V_fsi: float, window, fit: dict, K_start: float, formula: dict | None,

@@ -3,6 +3,8 @@
 Runs (or reads from runs/) the Chapter 4 case files through afms_cli.api, and the variants that explain
 the differences: the second-moment convention, the head's rotational drag, a prescribed head heave
 against beam1d, and the K each convention needs for the FSI's 383.4 um/s (scipy brentq on V(K)).
+Then the K calibration (issue #5): the fit files of configs/fsi/ through afms fitk, and what Table 4-1's
+formulas predict for the same swimmers.
 Run: python reproduction/chapter4.py  (or `make reproduce4`).
 """
 
@@ -106,5 +108,48 @@ def main() -> None:
         f"{prescribed['V_ave_um_s']:.0f} um/s (N = 40); with the head free to pitch: {ours['V_ave_um_s']:.0f} um/s", "note I")
 
 
+
+def formula(name: str, x: float) -> float:
+    """K of a Table 4-1 formula (configs/k-formulas/table4-1.yaml) at x (in the formula's units)."""
+    from afms_cli.physics.k_formulas import evaluate_form
+
+    formulas = {f["name"]: f for f in yaml.safe_load((CONFIGS / "k-formulas" / "table4-1.yaml").read_text())["formulas"]}
+    entry = formulas[name]
+    return float(evaluate_form(entry["form"], x, *entry["coefficients"].values()))
+
+
+def fit_rows() -> None:
+    print()
+    print("| quantity | published | ours | note |")
+    print("| --- | --- | --- | --- |")
+    fits = {fit["case"]: fit for fit in api.fitk(CONFIGS / "fsi" / "sec4-2.yaml").result["fits"]}
+    in_plane = {fit["case"]: fit for fit in api.fitk(CONFIGS / "fsi" / "sec4-2-in-plane.yaml").result["fits"]}
+    headless, sperm = fits["uniform-headless"], fits["sperm-like"]
+    row("K of the uniform headless swimmer (Sec 4.6, Fig 4-8; FSI 383.4 um/s)", "3.2 (error < 1 %)",
+        f"{headless['K']:.4f} ({headless['solves']} solves, |error| {abs(headless['rel_error']):.1e}; W_y W_z^3/12); "
+        f"{in_plane['uniform-headless']['K']:.4f} (W_z W_y^3/12)", "note J")
+    row("Table 4-1 at that swimmer (W_z = 40 um, alpha = 0.06)", "K = -204 alpha + 15.32",
+        f"{formula('fig4-9-headless-Wz40', 0.06):.3f}, against our fitted {headless['K']:.3f}", "note J")
+    row("K of the sperm-like swimmer (Sec 4.7, Fig 4-18; FSI 5537 um/s)", "5.2",
+        f"{sperm['K']:.4f} (W_y W_z^3/12); {in_plane['sperm-like']['K']:.4f} (W_z W_y^3/12)", "note J")
+    tapered = api.fitk(CONFIGS / "fsi" / "fig4-12.yaml").result["fits"][0]
+    row("Effective K at lambda = 0.9 (Fig 4-12)", f"-1.29 lambda + 6.43 = {formula('fig4-12-taper', 0.9):.3f}",
+        f"{tapered['K']:.4f} ({(tapered['K'] / formula('fig4-12-taper', 0.9) - 1) * 100:+.1f} %)", "note J")
+    row("Direct-K error at lambda = 0.9 (Fig 4-12, K_i = 72 alpha_i - 0.5)", "around 12 % (lambda > 0.2)",
+        f"{tapered['direct_K']['rel_error'] * 100:+.1f} % (V = {tapered['direct_K']['V_model_um_s']:.0f} um/s)", "note J")
+    row("RFT error at lambda = 0.9 (K_i = 0, Fig 4-12)", "exceeds 90 %",
+        f"{tapered['rft']['rel_error'] * 100:+.1f} % (V = {tapered['rft']['V_model_um_s']:.0f} um/s)", "note J")
+    beta = 0.1 * 1000 / 10e6 / 1e-6
+    row("Table 4-1's beta rows at the Fig 4-3 swimmer (beta = 10 x 1e-6)", "(f, E, mu rows)",
+        ", ".join(f"{formula(name, beta):.3f}" for name in ("fig4-13-beta-f", "fig4-13-beta-E", "fig4-13-beta-mu"))
+        + f", against our fitted {sperm['K']:.3f}", "note J")
+    peg = api.fitk(CONFIGS / "fsi" / "table5-1.yaml").result
+    listing = ", ".join(f"{fit['case'][1:]} um: {fit['K']:.3f}" for fit in peg["fits"])
+    row("K for Table 5-1's PEG FSI velocities (assumed swimmer)", "not given",
+        f"{listing}; one shared K = {peg['shared']['K']:.3f} (rms V error {peg['shared']['rms_rel_error'] * 100:.1f} %)",
+        "note J")
+
+
 if __name__ == "__main__":
     main()
+    fit_rows()

@@ -101,7 +101,7 @@ def test_regression_needs_enough_points_and_spread():
 def test_table4_1_regression_gives_the_published_coefficients_back(tmp_path):
     run = api.fitk(CONFIGS / "fsi" / "table4-1.yaml", runs_root=tmp_path)
     published = {f["name"]: f for f in yaml.safe_load((CONFIGS / "k-formulas" / "table4-1.yaml").read_text())["formulas"]}
-    assert len(run.result["regression"]) == len(published) == 11
+    assert len(run.result["regression"]) == 11 and len(published) == 12
     for entry in run.result["regression"]:
         for name, value in published[entry["name"]]["coefficients"].items():
             assert entry["coefficients"][name] == pytest.approx(value, rel=1e-6, abs=1e-9), (entry["name"], name)
@@ -243,7 +243,7 @@ def test_a_formula_is_refused_under_the_other_convention():
 def test_a_formula_reference_must_name_one_formula(tmp_path):
     case = with_formula("fig4-12-taper")
     case["drag"]["K"].pop("name")
-    with pytest.raises(CaseError, match="holds 11 formulas; name one"):
+    with pytest.raises(CaseError, match="holds 12 formulas; name one"):
         load_case(case, Bar2DCase)
     case["drag"]["K"]["name"] = "no-such"
     with pytest.raises(CaseError, match="no formula 'no-such'"):
@@ -260,7 +260,7 @@ def test_the_run_key_follows_the_formula_content_not_the_file_name(tmp_path):
     copied = load_case(case, Bar2DCase)
     drop = lambda identity: {**identity, "drag": {**identity["drag"], "K": {**identity["drag"]["K"], "source": None}}}
     assert drop(original.identity()) == drop(copied.identity())
-    source["formulas"][7]["coefficients"]["b"] = 6.0
+    source["formulas"][8]["coefficients"]["b"] = 6.0
     copy_path.write_text(yaml.safe_dump(source))
     changed = load_case(case, Bar2DCase)
     assert changed.identity() != copied.identity()

@@ -39,3 +39,30 @@ def test_fig_4_7_convergence_in_N(runs_root):
     assert V[N == 20][0] == pytest.approx(149.7, rel=2e-3)
     assert V[N == 60][0] == pytest.approx(148.3, rel=2e-3)
     assert np.all(np.abs(np.diff(V[N >= 5])) < 3.0)  # nearly flat above N = 5
+
+
+def test_sec_4_2_fitted_Ks(runs_root):
+    """Note J: the K of each Sec 4.2 FSI case (thesis: 3.2 and 5.2), second moment W_y W_z^3/12."""
+    fits = {fit["case"]: fit for fit in api.fitk(CONFIGS / "fsi" / "sec4-2.yaml", runs_root=runs_root).result["fits"]}
+    assert fits["uniform-headless"]["K"] == pytest.approx(3.2171, rel=1e-3)
+    assert fits["sperm-like"]["K"] == pytest.approx(5.1405, rel=1e-3)
+    for fit in fits.values():
+        assert abs(fit["rel_error"]) < 1e-4 and fit["solves"] <= 8  # cost guard of the K search
+        assert fit["second_moment"] == "out_of_plane" and fit["drag"] == "crft"
+
+
+def test_fig_4_12_direct_K_and_RFT_errors(runs_root):
+    """Note J: direct-K -12.0 % (thesis: around 12 %), RFT -93.8 % (thesis: over 90 %) at lambda = 0.9."""
+    fit = api.fitk(CONFIGS / "fsi" / "fig4-12.yaml", runs_root=runs_root).result["fits"][0]
+    assert fit["direct_K"]["rel_error"] == pytest.approx(-0.120, abs=2e-3)
+    assert fit["rft"]["rel_error"] == pytest.approx(-0.938, abs=2e-3)
+    assert fit["K"] == pytest.approx(5.1405, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_table_5_1_shared_K(runs_root):
+    result = api.fitk(CONFIGS / "fsi" / "table5-1.yaml", runs_root=runs_root).result
+    assert result["shared"]["K"] == pytest.approx(3.708, rel=2e-3)
+    assert result["shared"]["rms_rel_error"] == pytest.approx(0.028, abs=2e-3)
+    Ks = [fit["K"] for fit in result["fits"]]
+    assert Ks == sorted(Ks)  # K rises slowly with the amplitude

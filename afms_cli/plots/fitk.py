@@ -22,6 +22,8 @@ from afms_cli.store import read_table
 
 #: Most panels of k_regression.png and trajectory_comparison.png.
 MAX_PANELS = 12
+#: A V or K range wider than this ratio is drawn on a log axis.
+LOG_RATIO = 20.0
 #: Fewest solves of one case for a V(K) plot without a scan.
 MIN_CURVE_SOLVES = 3
 
@@ -67,8 +69,12 @@ def _k_scan(folder: Path, result: dict) -> str | None:
         if case in fitted:
             ax.axvline(fitted[case]["K"], color=colour, lw=0.8, alpha=0.6)
     positive = evaluations["K"] > 0
-    if positive.all() and evaluations["K"].max() / evaluations["K"].min() > 20:
+    if positive.all() and evaluations["K"].max() / evaluations["K"].min() > LOG_RATIO:
         ax.set_xscale("log")
+    speeds = evaluations["V_model_um_s"]
+    if speeds.min() > 0 and speeds.max() / speeds.min() > LOG_RATIO:
+        ax.set_yscale("log")
+        error_ax.set_yscale("log")
     ax.set_xlabel("K")
     ax.set_ylabel("V_ave (um/s)")
     error_ax.set_ylabel("|V_CRFT / V_FSI - 1| (%)")

@@ -6,7 +6,8 @@
 # the table's 5-20, and all three beta rows give K = 5.15-5.29 there, the K = 5.2 of Sec 4.7.
 # second_moment: out_of_plane is inferred (REPRODUCTION.md, note H): the thesis's K values hold only with
 # I = W_y W_z^3 / 12. configs/fsi/table4-1.yaml regresses points regenerated from these formulas and
-# tests/test_fitk.py checks that it gives the same coefficients back.
+# tests/test_fitk.py checks that it gives the same coefficients back. One entry is not published:
+# fig4-10-RH10-Wz20-read-70alpha, our reading of row 3's "7a" as 70 alpha (its source says why).
 afms: k-formulas
 formulas:
 - name: fig4-9-headless-Wz20
@@ -44,13 +45,27 @@ formulas:
   coefficients:
     a: 7.0
     b: -0.72
-  x_range:
+  x_range: &id001
   - 0.05
   - 0.07
   drag: crft
   second_moment: out_of_plane
   source: 'thesis Table 4-1 (published coefficients): L = 200 um, R_H = 10 um, W_z
     = 20 um, W_y0 = 10-14 um, lambda = 0'
+- name: fig4-10-RH10-Wz20-read-70alpha
+  x: alpha
+  scale: 1.0
+  form: linear
+  coefficients:
+    a: 70.0
+    b: -0.72
+  x_range: *id001
+  drag: crft
+  second_moment: out_of_plane
+  source: 'afms''s reading of Table 4-1 row 3 (not published as such): ''7a'' taken
+    as 70 alpha, since Sec 4.6 says R_H hardly changes the K-alpha curve and 70 alpha
+    - 0.72 lies within 11 % of the R_H = 20 um row (72 alpha - 0.5) over alpha = 0.05-0.07,
+    while 7 alpha - 0.72 is negative there'
 - name: fig4-10-RH10-Wz40
   x: alpha
   scale: 1.0
