@@ -4,7 +4,8 @@ Loading reads the fit file (cases.fitk), its base bar2d case, the FSI table and 
 the direct-K formula and the K-points table, and builds one validated bar2d case per FSI row. The run
 key covers what changes a result: every row's case (after the columns are applied), its FSI velocity
 and the content of its time series, the fit options, the formula and the K points; file names and the
-title do not. The rows are fitted in parallel (joblib, loky processes), then a shared K and the
+title do not. The rows are fitted in parallel (joblib, loky processes; each row's answer is kept in
+runs/fitk/.partial-<key>/ as it arrives, so an interrupted fit resumes), then a shared K and the
 regressions; the run folder (written atomically, like every run) holds fits.parquet, evaluations.parquet,
 scan.parquet, trajectories.parquet, regression.parquet, regression.yaml (a K-formula file a bar2d case
 can use as `K: {from: .../regression.yaml, name: ...}`), summary.json and the plots.
@@ -16,6 +17,7 @@ import copy
 import hashlib
 import json
 import math
+import shutil
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -23,7 +25,15 @@ from typing import Any, Callable
 
 from afms_cli.errors import CaseError, SolverError
 from afms_cli.runs import RunResult, check_finite, draw_plots, quiet, summary_header
-from afms_cli.store import SUMMARY_FILE, RunStore, atomic_write_text, case_key, run_metadata, write_table
+from afms_cli.store import (
+    SUMMARY_FILE,
+    RunStore,
+    atomic_write_bytes,
+    atomic_write_text,
+    case_key,
+    run_metadata,
+    write_table,
+)
 
 #: The K-formula file a fit writes into its run folder.
 REGRESSION_FILE = "regression.yaml"
@@ -296,7 +306,10 @@ def run_fitk(source: str | Path | dict, *, runs_root: str | Path = "runs", force
     if existing is not None and not force:
         return RunResult("fitk", existing, True, key, store.read_summary(existing))
     started = time.perf_counter()
-    outcome = compute_fit(loaded, jobs, progress)
+    partial = store.root / "fitk" / f".partial-{key}"  # each fitted row, kept until the run is committed
+    if force:
+        shutil.rmtree(partial, ignore_errors=True)
+    outcome = compute_fit(loaded, jobs, progress, partial)
     outcome["result"]["timing"] = {"jobs": jobs, "fit_s": time.perf_counter() - started}
     summary = {**summary_header("fitk", key, source), "warnings": outcome["warnings"],
                "tables": sorted(outcome["tables"]), "result": outcome["result"]}
@@ -316,24 +329,23 @@ def run_fitk(source: str | Path | dict, *, runs_root: str | Path = "runs", force
         summary["plots"] = draw_plots(SOLVERS["fitk"], staged, summary, progress)
         atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
         final = store.commit(staged, "fitk", key, replace=force)
+    shutil.rmtree(partial, ignore_errors=True)
     return RunResult("fitk", final, False, key, store.read_summary(final))
 
 
-def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None]) -> dict:
-    """Fit every row, then the shared K and the regressions; the result, tables and formulas of a run."""
+def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], partial: Path | None = None) -> dict:
+    """Fit every row, then the shared K and the regressions; the result, tables and formulas of a run.
+
+    With `partial`, each row's answer is written there (atomically) as soon as it is fitted, and rows
+    already there are not fitted again: an interrupted fit resumes.
+    """
     spec = loaded.spec
     arguments = [(row.label, row.case_json, row.V_fsi, row.window, spec.fit.model_dump(mode="json", exclude={"K_formula"}),
                   loaded.K_start, loaded.formula, spec.scan.model_dump(mode="json") if spec.scan else None,
                   None if row.trajectory is None else (row.trajectory.t, row.trajectory.r)) for row in loaded.rows]
     if arguments:
         progress(f"fitk: fitting K for {len(arguments)} FSI case(s) on {min(jobs, len(arguments))} worker(s)")
-    if jobs > 1 and len(arguments) > 1:
-        from joblib import Parallel, delayed
-
-        answers = Parallel(n_jobs=min(jobs, len(arguments)), backend="loky")(
-            delayed(fit_row)(*args) for args in arguments)
-    else:
-        answers = [fit_row(*args) for args in arguments]
+    answers = _fit_rows(arguments, jobs, partial, progress)
     for row, answer in zip(loaded.rows, answers):
         answer["case"] = row.label
         progress(f"fitk: {row.label}: K = {answer['K']:.6g} ({answer['solves']} solves), V = "
@@ -357,6 +369,43 @@ def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None]) -
     tables = _tables(answers, points_table, regressions)
     warnings = _warnings(answers)
     return {"result": result, "tables": tables, "formulas": formulas, "warnings": warnings}
+
+
+def _fit_rows(arguments: list[tuple], jobs: int, partial: Path | None, progress) -> list[dict]:
+    """fit_row over the rows (joblib loky when jobs > 1), keeping each answer in `partial` as it comes."""
+    import pickle
+
+    answers: dict[int, dict] = {}
+    if partial is not None:
+        partial.mkdir(parents=True, exist_ok=True)
+        for i in range(len(arguments)):
+            stored = partial / f"row-{i:05d}.pkl"
+            if stored.is_file():
+                answers[i] = pickle.loads(stored.read_bytes())  # written by this code version (the key)
+        if answers:
+            progress(f"fitk: {len(answers)} of {len(arguments)} case(s) fitted before; resuming")
+    todo = [i for i in range(len(arguments)) if i not in answers]
+
+    def keep(i: int, answer: dict) -> None:
+        answers[i] = answer
+        if partial is not None:
+            atomic_write_bytes(partial / f"row-{i:05d}.pkl", pickle.dumps(answer))
+
+    if jobs > 1 and len(todo) > 1:
+        from joblib import Parallel, delayed
+
+        results = Parallel(n_jobs=min(jobs, len(todo)), backend="loky", return_as="generator")(
+            delayed(_indexed)(i, arguments[i]) for i in todo)
+        for i, answer in results:
+            keep(i, answer)
+    else:
+        for i in todo:
+            keep(i, fit_row(*arguments[i]))
+    return [answers[i] for i in range(len(arguments))]
+
+
+def _indexed(i: int, args: tuple) -> tuple[int, dict]:
+    return i, fit_row(*args)
 
 
 def _warnings(answers: list[dict]) -> list[dict]:
@@ -475,7 +524,9 @@ def _shared(loaded: LoadedFit, answers: list[dict]) -> dict:
         per_case.append({"case": row.label, "V_model_um_s": V * 1e6, "rel_error": V / row.V_fsi - 1.0})
     for answer, curve in zip(answers, curves):
         answer["evaluations"].extend(asdict(e) for e in curve.evaluations)
-    return {"K": outcome.K, "rms_rel_error": outcome.rel_error, "solves": outcome.solves,
+    conventions = sorted({str(answer["second_moment"]) for answer in answers})
+    return {"K": outcome.K, "drag": "crft", "second_moment": conventions[0] if len(conventions) == 1 else conventions,
+            "rms_rel_error": outcome.rel_error, "solves": outcome.solves,
             "integrations": sum(c.integrations for c in curves), "bracket": list(outcome.bracket),
             "message": outcome.message, "cases": per_case}
 

@@ -269,3 +269,32 @@ def test_the_run_key_follows_the_formula_content_not_the_file_name(tmp_path):
 def test_a_formula_outside_its_range_warns(tmp_path):
     run = api.bar2d(with_formula("fig4-12-taper"), runs_root=tmp_path)  # lambda = 0 < 0.1
     assert any(w["bound"] == "k_formula_range" for w in run.warnings)
+
+
+def test_an_interrupted_fit_resumes_from_the_rows_it_finished(tmp_path, monkeypatch):
+    from afms_cli import fitk as runner
+
+    rows = []
+    for label, amplitude in (("first", "2.0"), ("second", "3.0")):
+        case = copy.deepcopy(CHEAP)
+        case["actuation"]["force_y"]["amplitude"] = f"{amplitude} uN"
+        rows.append(f"{label},200,1000,{amplitude},{api.bar2d(case, runs_root=tmp_path / 'truth').result['V_ave_um_s']!r},")
+    path = fit_file(tmp_path, rows, CHEAP)
+    real, calls = runner.fit_row, []
+
+    def interrupted(label, *args):
+        calls.append(label)
+        if label == "second":
+            raise KeyboardInterrupt
+        return real(label, *args)
+
+    monkeypatch.setattr(runner, "fit_row", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        api.fitk(path, runs_root=tmp_path / "runs", jobs=1)
+    assert not list((tmp_path / "runs" / "fitk").glob("[!.]*"))  # no run folder
+    calls.clear()
+    monkeypatch.setattr(runner, "fit_row", lambda label, *args: calls.append(label) or real(label, *args))
+    run = api.fitk(path, runs_root=tmp_path / "runs", jobs=1)
+    assert calls == ["second"]  # the first row came from the partial folder
+    assert [fit["K"] for fit in run.result["fits"]] == pytest.approx([K_TRUE, K_TRUE], rel=1e-3)
+    assert not list((tmp_path / "runs" / "fitk").glob(".partial-*"))
