@@ -298,3 +298,22 @@ def test_an_interrupted_fit_resumes_from_the_rows_it_finished(tmp_path, monkeypa
     assert calls == ["second"]  # the first row came from the partial folder
     assert [fit["K"] for fit in run.result["fits"]] == pytest.approx([K_TRUE, K_TRUE], rel=1e-3)
     assert not list((tmp_path / "runs" / "fitk").glob(".partial-*"))
+
+
+def test_a_fitk_regression_file_feeds_a_bar2d_case_and_a_sweep(tmp_path):
+    """regression.yaml of a fitk run is a K-formula file: drag.K: {from: it, name: ...} in bar2d and sweeps."""
+    fit = api.fitk(CONFIGS / "fsi" / "table4-1.yaml", runs_root=tmp_path)
+    case = copy.deepcopy(CHEAP)
+    case["flagellum"]["taper"] = 0.5
+    case["drag"]["K"] = {"from": str(fit.run_dir / "regression.yaml"), "name": "fig4-12-taper"}
+    run = api.bar2d(case, runs_root=tmp_path)
+    assert run.result["drag"]["K"] == pytest.approx(-1.29 * 0.5 + 6.43, rel=1e-9)
+    base = tmp_path / "base.yaml"
+    case["drag"]["K"]["from"] = "formulas.yaml"  # relative to the base case file
+    (tmp_path / "formulas.yaml").write_text((fit.run_dir / "regression.yaml").read_text())
+    base.write_text(yaml.safe_dump(case))
+    sweep = {"command": "bar2d", "base": "base.yaml",
+             "axes": [{"parameter": "flagellum.taper", "values": [0.3, 0.6]}]}
+    (tmp_path / "sweep.yaml").write_text(yaml.safe_dump(sweep))
+    table = api.sweep(tmp_path / "sweep.yaml", runs_root=tmp_path, jobs=1).table("sweep")
+    assert len(table) == 2 and table["V_ave_um_s"].notna().all()
