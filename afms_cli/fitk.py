@@ -7,7 +7,8 @@ and the content of its time series, the fit options, the formula and the K point
 title do not. The rows are fitted in parallel (joblib, loky processes; each row's answer is kept in
 runs/fitk/.partial-<key>/ as it arrives, so an interrupted fit resumes), then a shared K and the
 regressions; the run folder (written atomically, like every run) holds fits.parquet, evaluations.parquet,
-scan.parquet, trajectories.parquet, regression.parquet, regression.yaml (a K-formula file a bar2d case
+bars.parquet (per_bar), trajectories.parquet, regression.parquet, regression_points.parquet,
+regression_curves.parquet, regression.yaml (a K-formula file a bar2d case
 can use as `K: {from: .../regression.yaml, name: ...}`), summary.json and the plots.
 """
 
@@ -112,7 +113,13 @@ def _load_fit(raw: dict, folder: Path) -> LoadedFit:
     rows, K_start = [], 1.0
     if spec.fsi is not None:
         base_normal, K_start = _base(spec, folder)
+        if spec.fit.K_start is not None:
+            K_start = spec.fit.K_start
+        base_normal["drag"]["K"] = K_start  # the base's own K is only a start: the key holds K_start once
         rows = _rows(spec, folder, base_normal, Bar2DCase)
+        if formula is not None:
+            _check_formula(formula, rows)
+    _check_regressions(spec, rows)
     k_points = None
     if spec.k_points is not None:
         path = _relative(spec.k_points, folder)
@@ -126,8 +133,8 @@ def _load_fit(raw: dict, folder: Path) -> LoadedFit:
                                 f"'{item.x}' (it has: {', '.join(header)})")
             if item.set is not None and item.set not in sets:
                 raise CaseError(f"regression[{i}] ({item.name}).set: no rows with set {item.set!r} in {path}")
-    if spec.fit.K_start is not None:
-        K_start = spec.fit.K_start
+            keep = [item.set is None or value == item.set for value in sets]
+            _check_points(i, item, [x for x, kept in zip(columns[item.x], keep) if kept])
     identity = {
         "fit": spec.fit.model_dump(mode="json", exclude={"K_formula"}) | {"K_start": K_start},
         "scan": spec.scan.model_dump(mode="json") if spec.scan else None,
@@ -138,6 +145,47 @@ def _load_fit(raw: dict, folder: Path) -> LoadedFit:
         "regression": [item.model_dump(mode="json") for item in spec.regression],
     }
     return LoadedFit(spec, rows, K_start, formula, k_points, identity)
+
+
+def _check_formula(formula: dict, rows: list[FitRow]) -> None:
+    """The direct-K formula must be K(alpha) and hold for the cases' second-moment convention."""
+    if formula["x"] != "alpha":
+        raise CaseError(f"fit.K_formula: the direct-K method gives each bar the K of its slenderness; the formula "
+                        f"{formula['name']} is K({formula['x']}), one K for all bars: use a K(alpha) formula")
+    for row in rows:
+        flagellum = row.case_json["flagellum"]
+        convention = flagellum.get("second_moment") if flagellum["section"] == "rectangular" else None
+        if formula.get("second_moment") and convention and convention != formula["second_moment"]:
+            raise CaseError(f"fit.K_formula: {formula['name']} holds for second_moment {formula['second_moment']}, "
+                            f"but case {row.label!r} uses {convention} (K depends on the convention, NOTES.md)")
+
+
+def _check_regressions(spec, rows: list[FitRow]) -> None:
+    """Regressions on this fit's Ks: enough cases, distinct regressor values, one convention (before fitting)."""
+    from afms_cli.cases.bar2d import Bar2DCase
+    from afms_cli.solvers.fitk import regressor
+
+    cases = [Bar2DCase.model_validate(row.case_json) for row in rows]
+    for i, item in enumerate(spec.regression):
+        if item.points != "fits":
+            continue
+        _check_points(i, item, [regressor(case, item.x, 1.0) for case in cases])
+        conventions = {case.flagellum.second_moment if case.flagellum.section == "rectangular" else None
+                       for case in cases}
+        if len(conventions) > 1:
+            raise CaseError(f"regression[{i}] ({item.name}): the cases mix second-moment conventions; their Ks do not "
+                            "belong to one formula")
+
+
+def _check_points(i: int, item, x: list[float]) -> None:
+    from afms_cli.cases.k_formula import FORM_COEFFICIENTS
+
+    needed = len(FORM_COEFFICIENTS[item.form])
+    if len(x) < needed:
+        raise CaseError(f"regression[{i}] ({item.name}): a {item.form} formula needs at least {needed} K values, "
+                        f"there are {len(x)}")
+    if len(set(x)) < 2:
+        raise CaseError(f"regression[{i}] ({item.name}): every K value has the same {item.x}; nothing to regress on")
 
 
 def _relative(name: str, folder: Path) -> Path:
@@ -309,7 +357,11 @@ def run_fitk(source: str | Path | dict, *, runs_root: str | Path = "runs", force
     partial = store.root / "fitk" / f".partial-{key}"  # each fitted row, kept until the run is committed
     if force:
         shutil.rmtree(partial, ignore_errors=True)
-    outcome = compute_fit(loaded, jobs, progress, partial)
+    try:
+        outcome = compute_fit(loaded, jobs, progress, partial)
+    except (SolverError, CaseError):  # a fit that cannot succeed leaves nothing behind (an interrupt keeps it)
+        shutil.rmtree(partial, ignore_errors=True)
+        raise
     outcome["result"]["timing"] = {"jobs": jobs, "fit_s": time.perf_counter() - started}
     summary = {**summary_header("fitk", key, source), "warnings": outcome["warnings"],
                "tables": sorted(outcome["tables"]), "result": outcome["result"]}
@@ -478,6 +530,10 @@ def _fit_row(case, V_fsi: float, window, fit: dict, K_start: float, formula: dic
                                 "error_over_L": error}
         answer["max_position_error"] = float(error[compared].max()) if compared.any() else None
         answer["max_position_error_all"] = float(error.max())
+        if not inside.all():
+            answer["warnings"].append({"bound": "trajectory_beyond_run", "message": (
+                f"the FSI series runs to t = {t_fsi[-1]:.4g} s, the model to {t_model[-1]:.4g} s "
+                f"(numerics.periods): positions are compared up to {t_model[-1]:.4g} s only")})
     if fit["mode"] == "per_bar":
         K_bars = fitk.direct_K(case, KFormula.model_validate(formula))
         V_direct = curve(K_bars, "direct")

@@ -31,27 +31,45 @@ UNIT_SUFFIXES = {
     "Hz": "Hz", "kHz": "kHz", "MHz": "MHz",
     "Pa": "Pa", "kPa": "kPa", "MPa": "MPa", "GPa": "GPa",
     "Pa_s": "Pa*s", "mPa_s": "mPa*s",
-    "um_s": "um/s", "mm_s": "mm/s", "m_s": "m/s",
+    "kPa_s": "kPa*s", "nm_s": "nm/s", "um_s": "um/s", "mm_s": "mm/s", "m_s": "m/s",
     "N": "N", "mN": "mN", "uN": "uN", "nN": "nN",
     "N_m": "N*m", "uN_m": "uN*m", "nN_m": "nN*m",
     "kg_m3": "kg/m^3", "deg": "deg", "rad": "rad",
 }
-#: Columns of a table that are not case parameters (the velocity may be in any speed unit: V_ave_mm_s).
+#: Columns of a table that are not case parameters (the velocity in any speed suffix: V_ave_mm_s).
 LABEL_COLUMN, VELOCITY_COLUMN, TRAJECTORY_COLUMN = "case", "V_ave_um_s", "trajectory"
 VELOCITY_SYMBOL = "V_ave"
 DIMENSION_NAMES = {"[time]": "time", "[length]": "length", "[length] / [time]": "speed"}
+EXAMPLE_SUFFIX = {"[time]": "s", "[length]": "um", "[length] / [time]": "um_s"}
 #: The columns of a time series (symbol and the dimension its unit must have).
 SERIES_COLUMNS = (("t", "[time]"), ("x", "[length]"), ("y", "[length]"))
 
 
 def column_unit(name: str) -> tuple[str, str | None]:
-    """(symbol, pint unit or None) of a column name: 'mu_Pa_s' -> ('mu', 'Pa*s'), 'lambda' -> ('lambda', None)."""
+    """(symbol, pint unit or None) of a column name: 'mu_Pa_s' -> ('mu', 'Pa*s'), 'lambda' -> ('lambda', None).
+
+    Raises
+    ------
+    ValueError
+        When the part before the matched suffix ends in a unit too ('mu_kPa_s' is not 'mu_kPa' in s):
+        a compound unit afms does not know, which must not be read as a shorter one.
+    """
     parts = name.split("_")
     for cut in range(1, len(parts)):  # the longest suffix first
         suffix = "_".join(parts[cut:])
         if suffix in UNIT_SUFFIXES:
+            if parts[cut - 1] in UNIT_SUFFIXES:
+                raise ValueError(f"cannot read the unit '{'_'.join(parts[cut - 1:])}' (known suffixes: "
+                                 f"{', '.join(UNIT_SUFFIXES)})")
             return "_".join(parts[:cut]), UNIT_SUFFIXES[suffix]
     return name, None
+
+
+def _column_unit(path: Path, column: str) -> tuple[str, str | None]:
+    try:
+        return column_unit(column)
+    except ValueError as error:
+        raise _problem(path, None, column, str(error)) from None
 
 
 @dataclass(frozen=True)
@@ -93,15 +111,24 @@ def _problem(path: Path, row: int | None, column: str | None, message: str) -> C
 
 
 def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
+    if path.exists() and not path.is_file():
+        raise _problem(path, None, None, "is not a file")
     try:
-        with open(path, newline="") as handle:
+        with open(path, newline="", encoding="utf-8-sig") as handle:  # a byte-order mark is dropped
             lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
     except OSError as error:
         raise _problem(path, None, None, f"cannot read the file ({error.strerror})") from None
-    rows = list(csv.reader(lines))
+    except UnicodeDecodeError as error:
+        raise _problem(path, None, None, f"is not UTF-8 text (byte {error.start}): save the CSV as UTF-8") from None
+    rows = list(csv.reader(lines, skipinitialspace=True))
     if not rows:
         raise _problem(path, None, None, "the file is empty (it needs a header line)")
     header = [name.strip() for name in rows[0]]
+    if len(header) == 1 and (";" in header[0] or "\t" in header[0]):
+        raise _problem(path, None, None, "the header has one column: cells must be separated by commas")
+    for index, name in enumerate(header, start=1):
+        if not name:
+            raise _problem(path, None, None, f"header cell {index} is empty (a trailing comma?)")
     duplicates = sorted({name for name in header if header.count(name) > 1})
     if duplicates:
         raise _problem(path, None, duplicates[0], "appears twice in the header")
@@ -117,6 +144,8 @@ def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
 
 def _number(path: Path, row: int, column: str, text: str) -> float:
     try:
+        if "_" in text:
+            raise ValueError
         value = float(text)
     except ValueError:
         raise _problem(path, row, column, f"{text!r} is not a number") from None
@@ -127,6 +156,8 @@ def _number(path: Path, row: int, column: str, text: str) -> float:
 
 def _numeric(text: str) -> bool:
     try:
+        if "_" in text:
+            return False
         float(text)
     except ValueError:
         return False
@@ -137,11 +168,11 @@ def _unit_of(path: Path, column: str, dimension: str | None) -> str | None:
     """The column's unit, checked against a dimension when one is needed."""
     from afms_cli.units import unit_registry
 
-    symbol, unit = column_unit(column)
+    symbol, unit = _column_unit(path, column)
     if dimension is None:
         return unit
     if unit is None:
-        raise _problem(path, None, column, f"no unit in the column name (write e.g. {symbol}_um or {symbol}_s; "
+        raise _problem(path, None, column, f"no unit in the column name (write e.g. {symbol}_{EXAMPLE_SUFFIX[dimension]}; "
                        f"known suffixes: {', '.join(UNIT_SUFFIXES)})")
     registry = unit_registry()
     if str(registry.Quantity(1.0, unit).dimensionality) != dimension:
@@ -169,8 +200,15 @@ def read_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> F
     header, body = _read_rows(path)
     if LABEL_COLUMN not in header:
         raise _problem(path, None, LABEL_COLUMN, "missing (each row needs a case label)")
-    velocity_column = next((name for name in header if column_unit(name)[0] == VELOCITY_SYMBOL
-                            and name not in columns), VELOCITY_COLUMN)
+    both = sorted(set(columns) & set(ignore))
+    if both:
+        raise _problem(path, None, both[0], "is both mapped (fsi.columns) and ignored (fsi.ignore_columns)")
+    velocities = [name for name in header if name not in columns and name not in ignore
+                  and (name == VELOCITY_SYMBOL or _column_unit(path, name)[0] == VELOCITY_SYMBOL)]
+    if len(velocities) > 1:
+        raise _problem(path, None, velocities[1], f"a second velocity column beside {velocities[0]}: keep one, or "
+                       "list the other in fsi.ignore_columns")
+    velocity_column = velocities[0] if velocities else VELOCITY_COLUMN
     has_velocity, has_trajectory = velocity_column in header, TRAJECTORY_COLUMN in header
     if not (has_velocity or has_trajectory):
         raise _problem(path, None, VELOCITY_COLUMN, f"missing (give the measured {VELOCITY_COLUMN} or a "
@@ -213,7 +251,8 @@ def read_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> F
             trajectory = Path(cell[TRAJECTORY_COLUMN])
             trajectory = trajectory if trajectory.is_absolute() else path.parent / trajectory
             if not trajectory.is_file():
-                raise _problem(path, number, TRAJECTORY_COLUMN, f"no such file: {trajectory}")
+                problem = "is not a file" if trajectory.exists() else "no such file"
+                raise _problem(path, number, TRAJECTORY_COLUMN, f"{problem}: {trajectory}")
         if (V_ave is None) == (trajectory is None):
             raise _problem(path, number, velocity_column, f"give exactly one of {velocity_column} and "
                            f"{TRAJECTORY_COLUMN} in each row")
@@ -247,7 +286,12 @@ def read_trajectory(path: Path) -> Trajectory:
         do not increase, a series that does not start at t = 0 or has fewer than 2 rows.
     """
     header, body = _read_rows(path)
-    symbols = {column_unit(name)[0]: name for name in header}
+    symbols: dict[str, str] = {}
+    for name in header:
+        symbol = _column_unit(path, name)[0]
+        if symbol in symbols and symbol in dict(SERIES_COLUMNS):
+            raise _problem(path, None, name, f"a second '{symbol}' column beside {symbols[symbol]}")
+        symbols[symbol] = name
     chosen, scales = [], []
     for symbol, dimension in SERIES_COLUMNS:
         if symbol not in symbols:

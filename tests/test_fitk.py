@@ -38,6 +38,18 @@ COLUMNS = {"L_um": "flagellum.length", "f_Hz": "actuation.frequency", "Fa_uN": "
 # ------------------------------------------------------------------------------------------ kernels
 
 
+def test_column_units():
+    from afms_cli.fsi import column_unit
+
+    assert column_unit("V_ave_um_s") == ("V_ave", "um/s")
+    assert column_unit("mu_Pa_s") == ("mu", "Pa*s")
+    assert column_unit("mu_kPa_s") == ("mu", "kPa*s")
+    assert column_unit("Wy0_um") == ("Wy0", "um")
+    assert column_unit("lambda") == ("lambda", None)
+    with pytest.raises(ValueError, match="cannot read the unit 'uN_s'"):
+        column_unit("F_uN_s")  # not read as 'F_uN' in seconds
+
+
 def test_forms_against_hand_values():
     assert k_formulas.evaluate_form("linear", 0.06, -204.0, 15.32) == pytest.approx(3.08)
     # Table 4-1's beta rows at the Fig 4-3 swimmer (beta = 10 in units of 1e-6) give Sec 4.7's K ~ 5.2
@@ -258,8 +270,7 @@ def test_the_run_key_follows_the_formula_content_not_the_file_name(tmp_path):
     original = load_case(case, Bar2DCase)
     case["drag"]["K"]["from"] = str(copy_path)
     copied = load_case(case, Bar2DCase)
-    drop = lambda identity: {**identity, "drag": {**identity["drag"], "K": {**identity["drag"]["K"], "source": None}}}
-    assert drop(original.identity()) == drop(copied.identity())
+    assert original.identity() == copied.identity()
     source["formulas"][8]["coefficients"]["b"] = 6.0
     copy_path.write_text(yaml.safe_dump(source))
     changed = load_case(case, Bar2DCase)

@@ -28,7 +28,7 @@ V error reported) beside the effective K (one K for all bars, fitted per row), a
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
@@ -37,6 +37,9 @@ from afms_cli.cases.quantities import number
 
 #: Most bar2d solves a single K search may use.
 MAX_SOLVES_LIMIT = 200
+#: The K a search may reach (Eq 4.12/4.20 are positive for every K; Chapter 5 uses K up to 177).
+K_LIMITS = (-100.0, 1000.0)
+KValue = number(ge=K_LIMITS[0], le=K_LIMITS[1])
 
 
 class FsiSource(Section):
@@ -71,8 +74,8 @@ class FitSpec(Section):
     mode: Literal["per_case", "shared", "per_bar"] = Field(
         "per_case", title="per_case: one K per row; shared: one K for all rows; per_bar: direct-K and effective K")
     K_formula: KReference | None = Field(None, title="per_bar: the K(alpha) formula of the direct-K method")
-    bracket: tuple[float, float] | None = Field(None, title="[low, high] K bracket (default: found)")
-    K_start: float | None = Field(None, title="first K tried (default: the base case's K, else 1)")
+    bracket: tuple[KValue, KValue] | None = Field(None, title="[low, high] K bracket (default: found)")
+    K_start: KValue | None = Field(None, title="first K tried (default: the base case's K, else 1)")
     v_rtol: float = Field(1e-4, gt=0.0, lt=0.5, title="tolerance on |V_CRFT / V_FSI - 1|")
     max_solves: int = Field(40, ge=3, le=MAX_SOLVES_LIMIT, title="most bar2d solves per K search")
     second_moment: Literal["in_plane", "out_of_plane"] | None = Field(
@@ -94,7 +97,7 @@ class FitSpec(Section):
 class KScan(Section):
     """V_CRFT at a list of K (Fig 4-8's curve), for every fitted row."""
 
-    K: tuple[float, float] = Field(title="[first, last] K")
+    K: tuple[KValue, KValue] = Field(title="[first, last] K")
     points: int = Field(13, ge=2, le=200)
     spacing: Literal["linear", "log"] = "log"
 
@@ -122,6 +125,8 @@ class Regression(Section):
 
 class FitFile(Section):
     """An `afms fitk` fit file."""
+
+    case_expansions: ClassVar[bool] = False  # no scan/series at its top level (load.format_validation_error)
 
     title: str | None = None
     base: str | dict[str, Any] | None = Field(None, title="bar2d case file (relative to the fit file) or mapping")

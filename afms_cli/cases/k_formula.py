@@ -40,10 +40,10 @@ class KFormula(Section):
     x: Literal["alpha", "lambda", "beta"] = Field(title="regressor: alpha = W_y/L (per bar), lambda, beta = mu f/E")
     scale: number(gt=0.0) = Field(1.0, title="unit of x: K takes x / scale (Table 4-1's beta: 1e-6)")
     form: Literal["linear", "rational"] = Field(title="linear a x + b, or rational (a x^2 + b x + c)/(x + d)")
-    coefficients: dict[str, float] = Field(title="a, b (linear) or a, b, c, d (rational)")
-    uncertainty: dict[str, float | None] | None = Field(None, title="one standard error per coefficient")
-    r_squared: float | None = None
-    x_range: tuple[float, float] | None = Field(None, title="range of x / scale the formula was fitted over")
+    coefficients: dict[str, number()] = Field(title="a, b (linear) or a, b, c, d (rational)")
+    uncertainty: dict[str, number(ge=0.0) | None] | None = Field(None, title="one standard error per coefficient")
+    r_squared: number() | None = None
+    x_range: tuple[number(), number()] | None = Field(None, title="range of x / scale the formula was fitted over")
     points: int | None = Field(None, title="how many K values it was fitted to")
     drag: Literal["crft"] = Field("crft", title="the drag form K belongs to (Eq 4.12/4.20)")
     second_moment: Literal["in_plane", "out_of_plane"] | None = Field(
@@ -67,16 +67,23 @@ def read_formulas(path: Path) -> list[dict]:
     """The formula mappings of a formula file (CaseError naming the file if it is not one)."""
     from afms_cli.cases.load import read_yaml
 
-    data = read_yaml(path)
+    data = read_yaml(path, "K-formula file")
     formulas = data.get("formulas")
     if data.get("afms") != FORMULA_FILE_TAG or not isinstance(formulas, list) or not formulas:
         raise CaseError(f"not a K-formula file (it needs 'afms: {FORMULA_FILE_TAG}' and a list 'formulas', "
                         "as afms fitk writes in regression.yaml)", source=str(path))
+    names = []
+    for i, item in enumerate(formulas):
+        if not isinstance(item, dict):
+            raise CaseError(f"formulas[{i}]: a formula is a mapping {{name, x, form, coefficients, ...}}", source=str(path))
+        if item.get("name") in names:
+            raise CaseError(f"formulas[{i}]: the name {item.get('name')!r} appears twice", source=str(path))
+        names.append(item.get("name"))
     return formulas
 
 
 def pick_formula(reference: dict, folder: Path, where: str) -> dict:
-    """The formula a `{from: file, name: ...}` reference names, as a mapping with its source.
+    """The formula a `{from: file, name: ...}` reference names, as a mapping.
 
     Parameters
     ----------
@@ -106,9 +113,7 @@ def pick_formula(reference: dict, folder: Path, where: str) -> dict:
         chosen = formulas[names.index(str(name))]
     else:
         raise CaseError(f"{where}.name: no formula {name!r} in {path} (it has: {', '.join(names)})")
-    chosen = copy.deepcopy(chosen)
-    chosen.setdefault("source", str(path))
-    return chosen
+    return copy.deepcopy(chosen)  # its own 'source' only: the run key follows the content, not the file's name
 
 
 def resolve_k_formulas(raw: dict, folder: Path) -> dict:

@@ -127,15 +127,15 @@ def _unique_key_loader():
     return Loader
 
 
-def read_yaml(path: str | Path) -> dict:
-    """The mapping in a YAML file; CaseError if it cannot be read or is not a mapping."""
+def read_yaml(path: str | Path, what: str = "case file") -> dict:
+    """The mapping in a YAML file; CaseError if it cannot be read or is not a mapping (`what` names it)."""
     import yaml
 
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as error:
-        raise CaseError(f"cannot read the case file ({error.strerror})", source=str(path)) from None
+        raise CaseError(f"cannot read the {what} ({error.strerror})", source=str(path)) from None
     try:
         data = yaml.load(text, Loader=_unique_key_loader())  # noqa: S506 - a SafeLoader subclass
     except CaseError as error:
@@ -146,7 +146,7 @@ def read_yaml(path: str | Path) -> dict:
         problem = getattr(error, "problem", None) or str(error)
         raise CaseError(f"not valid YAML: {where}{problem}", source=str(path)) from None
     if not isinstance(data, dict):
-        raise CaseError("a case file must be a mapping of sections (fluid:, flagellum:, ...)", source=str(path))
+        raise CaseError(f"a {what} must be a mapping of sections", source=str(path))
     return data
 
 
@@ -182,7 +182,7 @@ def format_validation_error(error: ValidationError, prefix: str = "", model_cls=
             if model_cls is not None:
                 classes, _ = _classes_at(model_cls, parts[:-1])
                 known = sorted({name for cls in classes for name in cls.model_fields})
-                if len(parts) == 1:
+                if len(parts) == 1 and getattr(model_cls, "case_expansions", True):
                     known = sorted(known + list(EXPANSION_KEYS))
                 if known:
                     message += f" (allowed here: {', '.join(known)})"

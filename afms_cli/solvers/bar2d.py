@@ -659,8 +659,10 @@ def solve_amplitude(model: Model, case: Bar2DCase, progress: Callable[[str], Non
     best = min(cache, key=lambda scale: abs(cache[scale][1].y0a / target - 1.0))
     error = abs(cache[best][1].y0a / target - 1.0)
     if error > case.numerics.target_rtol:
-        raise SolverError(f"bar2d: y0a = {case.actuation.target_y0a * 1e6:g} um not reached: best "
-                          f"{cache[best][1].y0a * 1e6:.6g} um after {len(cache)} solves ({flag})")
+        failure = SolverError(f"bar2d: y0a = {case.actuation.target_y0a * 1e6:g} um not reached: best "
+                              f"{cache[best][1].y0a * 1e6:.6g} um after {len(cache)} solves ({flag})")
+        failure.integrations = len(cache)
+        raise failure
     run, motion = cache[best]
     return run, motion, len(cache)
 

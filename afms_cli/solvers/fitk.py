@@ -22,13 +22,12 @@ from typing import Callable
 import numpy as np
 
 from afms_cli.cases.bar2d import Bar2DCase
+from afms_cli.cases.fitk import K_LIMITS
 from afms_cli.cases.k_formula import FORM_COEFFICIENTS, KFormula
 from afms_cli.errors import SolverError
 from afms_cli.physics import k_formulas
 from afms_cli.solvers import bar2d
 
-#: The K a search may reach (the series of Eq 4.12/4.20 is positive for every K; Chapter 5 uses up to 177).
-K_LIMITS = (-100.0, 1000.0)
 #: The head amplitude is solved to v_rtol / AMPLITUDE_MARGIN (V ~ y0a^2 doubles its error).
 AMPLITUDE_MARGIN = 4.0
 #: First step of a bracket search: max(MIN_STEP, STEP_FRACTION |K_start|).
@@ -100,8 +99,7 @@ class VelocityOfK:
         with bar2d.naming_the_case("fitk", bar2d.describe(case)):
             model = bar2d.build_model(case)
             if case.actuation.target_y0a is not None:
-                first = self._predicted_scale(key) if isinstance(key, float) else self.scale
-                run, motion, integrations = bar2d.solve_amplitude(model, case, _quiet, initial_scale=first)
+                run, motion, integrations = self._amplitude(model, case, key)
                 self.scale = run.harmonic_scale
                 if isinstance(key, float):
                     self.scales[key] = run.harmonic_scale
@@ -116,6 +114,23 @@ class VelocityOfK:
         self.evaluations.append(Evaluation(key if isinstance(key, float) else math.nan, V, motion.y0a, F_a,
                                            integrations, stage))
         return V
+
+    def _amplitude(self, model, case: Bar2DCase, key):
+        """bar2d's amplitude solve, from the scale interpolated in K, then (if that fails) from the last
+        scale and from the case's own force: a far first guess can miss a response that jumps."""
+        guesses = [self._predicted_scale(key) if isinstance(key, float) else self.scale, self.scale, 1.0]
+        tried, integrations = [], 0
+        for guess in guesses:
+            if any(abs(guess / other - 1.0) < 1e-9 for other in tried):
+                continue
+            tried.append(guess)
+            try:
+                run, motion, used = bar2d.solve_amplitude(model, case, _quiet, initial_scale=guess)
+                return run, motion, integrations + used
+            except SolverError as error:
+                integrations += getattr(error, "integrations", 0)
+                failure = error
+        raise failure
 
     @property
     def integrations(self) -> int:
@@ -284,7 +299,9 @@ def fit_shared(curves: list[VelocityOfK], targets: list[float], own: list[float]
 
 def direct_K(case: Bar2DCase, formula: KFormula) -> np.ndarray:
     """Each bar's K from a formula at its own slenderness (Sec 4.6's direct-K method), shape (N,)."""
-    model_case = case.model_copy(update={"drag": case.drag.model_copy(update={"K": formula})})
+    raw = case.model_dump(mode="json", exclude_none=True)
+    raw["drag"]["K"] = formula.model_dump(mode="json", exclude_none=True)
+    model_case = Bar2DCase.model_validate(raw)  # re-validated: a formula of the other convention is refused
     widths = bar2d.crft.bar_widths(case.flagellum.width, case.flagellum.taper, case.flagellum.taper_power,
                                    case.numerics.bars)
     return np.broadcast_to(bar2d.formula_K(model_case, formula, widths), (case.numerics.bars,)).copy()
