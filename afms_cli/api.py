@@ -55,6 +55,18 @@ def fitk(fit_file: str | Path | dict, *, runs_root: str | Path = "runs", force: 
     return run_fitk(fit_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
 
 
+def steer(steer_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
+          progress: Callable[[str], None] | None = None) -> RunResult:
+    """Steer a bar2d swimmer by scheduled or closed-loop acoustic and magnetic actuation (Sec 4.8).
+
+    run.result holds 'final_heading_deg', 'path_length_um' and, for navigation, 'waypoints_reached',
+    'max_cross_track_um'; run.table reads 'trajectory', 'periods', 'frames', 'waypoints'.
+    """
+    from afms_cli.steer import run_steer
+
+    return run_steer(steer_file, runs_root=runs_root, force=force, progress=progress)
+
+
 def sweep(sweep_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
           backend: str = "loky", scheduler: str | None = None,
           progress: Callable[[str], None] | None = None) -> RunResult:

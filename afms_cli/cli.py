@@ -97,6 +97,8 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
         _print_sweep(result.result)
     if command == "fitk":
         _print_fitk(result.result)
+    if command == "steer":
+        _print_steer(result.result)
     if result.summary.get("plots"):
         print(f"  plots: {', '.join(result.summary['plots'])}")
     return code
@@ -154,6 +156,28 @@ def _register_fitk(name: str) -> None:
     app.command(name, help=entry.summary)(command)
 
 
+def _print_steer(result: dict) -> None:
+    print(f"  final heading {result['final_heading_deg']:.2f} deg, body angle {result['final_body_angle_deg']:.2f} deg, "
+          f"path {result['path_length_um']:.1f} um over {result['periods']} periods")
+    if "waypoints" in result:
+        print(f"  waypoints reached: {result['waypoints_reached']} of {result['waypoints']} (periods "
+              f"{result['periods_to_waypoints']}), largest cross-track error {result['max_cross_track_um']:.1f} um")
+
+
+def _register_steer(name: str) -> None:
+    entry = SOLVERS[name]
+
+    def command(
+        steer_file: Path = typer.Argument(..., help="Steering file (YAML).", show_default=False),
+        as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout, nothing else."),
+        force: bool = typer.Option(False, "--force", help="Recompute even if the run store has this run."),
+        runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
+    ) -> None:
+        raise typer.Exit(_run(name, steer_file, as_json, force, runs, {}))
+
+    app.command(name, help=entry.summary)(command)
+
+
 def _register_built(name: str) -> None:
     entry = SOLVERS[name]
 
@@ -203,6 +227,8 @@ def build_app() -> typer.Typer:
         for name, entry in SOLVERS.items():
             if name == "fitk":
                 _register_fitk(name)
+            elif name == "steer":
+                _register_steer(name)
             elif entry.runner is not None:
                 _register_sweep(name)
             else:

@@ -93,7 +93,8 @@ SOLVERS: dict[str, SolverEntry] = {
                     ),
         SolverEntry("fitk", "Calibrate the CRFT factor K against FSI results; K regressions (Chapter 4.6-4.7, Table 4-1).",
                     runner="afms_cli.fitk:run_fitk", plot="afms_cli.plots.fitk:plot_run"),
-        SolverEntry("steer", "Acoustic and magneto-acoustic steering, closed-loop navigation (Sec 4.8).", issue=6),
+        SolverEntry("steer", "Acoustic and magneto-acoustic steering, closed-loop navigation (Sec 4.8).",
+                    runner="afms_cli.steer:run_steer", plot="afms_cli.plots.steer:plot_run"),
         SolverEntry("compare-exp", "Materials (DMA/WLF) and experiments against the models (Chapter 5).", issue=7),
     )
 }

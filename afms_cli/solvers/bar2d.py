@@ -416,8 +416,13 @@ class Integration:
     fallbacks: int = 0  # LSODA pieces redone with BDF
 
 
-def integrate(model: Model, case: Bar2DCase, harmonic_scale: float = 1.0) -> Integration:
+def integrate(model: Model, case: Bar2DCase, harmonic_scale: float = 1.0, dynamics: "Dynamics | None" = None,
+              on_edge: Callable[[float, np.ndarray], None] | None = None) -> Integration:
     """Integrate from rest over numerics.periods, splitting at the schedule's corners.
+
+    `dynamics` replaces the default Dynamics(model) (afms steer adds a state-dependent magnetic torque);
+    `on_edge(t, q)` is called at the start of every piece with the full state (a feedback controller
+    changes the actuation there).
 
     LSODA is ODEPACK's (scipy.integrate.odeint: Fortran steps, Python only for the right-hand side and
     the Jacobian); BDF and Radau are scipy.integrate.solve_ivp's.
@@ -428,7 +433,7 @@ def integrate(model: Model, case: Bar2DCase, harmonic_scale: float = 1.0) -> Int
         If the integrator fails or the state stops being finite, with the time and period.
     """
     numerics = case.numerics
-    dynamics = Dynamics(model, numerics.formulation, harmonic_scale)
+    dynamics = dynamics or Dynamics(model, numerics.formulation, harmonic_scale)
     samples = numerics.samples_per_period
     t_all = np.arange(numerics.periods * samples + 1) / samples
     edges = [0.0, *model.breakpoints, float(numerics.periods)]
@@ -437,6 +442,8 @@ def integrate(model: Model, case: Bar2DCase, harmonic_scale: float = 1.0) -> Int
     times, states = [np.array([0.0])], [y[None, :]]
     nfev = njev = nlu = fallbacks = 0
     for start, stop in zip(edges[:-1], edges[1:]):
+        if on_edge is not None:
+            on_edge(start, dynamics.full_state(start, y))
         inside = t_all[(t_all > start) & (t_all < stop)]
         t_out = np.concatenate([[start], inside, [stop]])
         piece, work, redone = _integrate_piece(dynamics, jacobian, numerics, t_out, y)

@@ -1,0 +1,127 @@
+"""Running a steering file end to end: `afms steer` (Sec 4.8).
+
+Loading reads the steering file (cases.steer) and its swimmer (a bar2d case file, relative to the
+steering file, or a mapping; K formulas are resolved as for bar2d). The swimmer's own head force,
+torque, target_y0a and head_motion are dropped: the steering drives it. The run key covers the
+normalised steering file with the swimmer's normalised case in place of its path. The run folder
+(written atomically) holds steer.yaml, trajectory.parquet, periods.parquet, frames.parquet,
+waypoints.parquet (navigation), summary.json and the plots.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from afms_cli.errors import AfmsError, CaseError, SolverError
+from afms_cli.runs import RunResult, check_finite, draw_plots, quiet, summary_header
+from afms_cli.store import SUMMARY_FILE, RunStore, atomic_write_text, case_key, run_metadata, write_table
+
+#: Actuation keys of the swimmer case that the steering replaces.
+REPLACED = ("force_x", "force_y", "torque", "target_y0a", "head_motion")
+
+
+@dataclass(frozen=True)
+class LoadedSteer:
+    spec: object  # cases.steer.SteerFile
+    swimmer: object  # cases.bar2d.Bar2DCase
+    identity: dict
+
+
+def load_steer(source: str | Path | dict) -> LoadedSteer:
+    """Validate a steering file and its swimmer (CaseError: one line per problem, naming the field)."""
+    from pydantic import ValidationError
+
+    from afms_cli.cases.bar2d import Bar2DCase
+    from afms_cli.cases.k_formula import resolve_k_formulas
+    from afms_cli.cases.load import EXPANSION_KEYS, _validate, format_validation_error, read_yaml
+    from afms_cli.cases.steer import SteerFile
+
+    origin = None if isinstance(source, dict) else str(source)
+    raw = copy.deepcopy(source) if isinstance(source, dict) else read_yaml(source, "steering file")
+    folder = Path(source).parent if origin is not None else Path.cwd()
+    try:
+        try:
+            spec = SteerFile.model_validate(raw)
+        except ValidationError as error:
+            raise CaseError(format_validation_error(error, model_cls=SteerFile)) from None
+        if isinstance(spec.swimmer, dict):
+            swimmer_raw, swimmer_folder = copy.deepcopy(spec.swimmer), folder
+        else:
+            path = Path(spec.swimmer) if Path(spec.swimmer).is_absolute() else folder / spec.swimmer
+            try:
+                swimmer_raw = read_yaml(path)
+            except CaseError as error:
+                raise CaseError([f"swimmer: {problem}" for problem in error.problems]) from None
+            swimmer_folder = path.parent
+        for key in EXPANSION_KEYS:
+            if key in swimmer_raw:
+                raise CaseError(f"swimmer.{key}: the swimmer is one bar2d case")
+        swimmer_raw.pop("title", None)
+        actuation = swimmer_raw.get("actuation")
+        if not isinstance(actuation, dict) or "frequency" not in actuation:
+            raise CaseError("swimmer.actuation.frequency: missing (the acoustic frequency)")
+        swimmer_raw["actuation"] = {key: value for key, value in actuation.items() if key not in REPLACED}
+        if spec.flow is not None:
+            swimmer_raw["flow"] = copy.deepcopy(spec.flow)
+        if spec.numerics:
+            swimmer_raw["numerics"] = {**(swimmer_raw.get("numerics") or {}), **spec.numerics}
+        swimmer_raw = resolve_k_formulas(swimmer_raw, swimmer_folder)
+        try:
+            swimmer = _validate(swimmer_raw, Bar2DCase, "")
+        except CaseError as error:
+            raise CaseError([f"swimmer.{problem}" for problem in error.problems]) from None
+        if spec.outputs.frames > spec.periods * swimmer.numerics.samples_per_period + 1:
+            raise CaseError(f"outputs.frames: {spec.outputs.frames} is more than the run's samples")
+    except CaseError as error:
+        raise CaseError(error.problems, source=origin) from None
+    identity = spec.model_dump(mode="json", exclude_none=True, exclude={"title"})
+    identity["swimmer"] = swimmer.model_dump(mode="json", exclude_none=True)
+    return LoadedSteer(spec, swimmer, identity)
+
+
+def run_steer(source: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
+              progress: Callable[[str], None] | None = None) -> RunResult:
+    """Run a steering file, or answer it from the run store.
+
+    Raises
+    ------
+    CaseError
+        Bad steering file (nothing is written).
+    SolverError
+        A failed integration, naming the swimmer's parameters (nothing is written).
+    """
+    from afms_cli.registry import SOLVERS
+    from afms_cli.solvers.steer import solve
+
+    progress = progress or quiet
+    loaded = load_steer(source)
+    key = case_key("steer", loaded.identity)
+    store = RunStore(runs_root)
+    existing = store.find("steer", key)
+    if existing is not None and not force:
+        return RunResult("steer", existing, True, key, store.read_summary(existing))
+    try:
+        result = solve(loaded.spec, loaded.swimmer, progress)
+    except AfmsError:
+        raise
+    except Exception as error:  # numerical failure: name the case
+        raise SolverError(f"afms steer failed: {type(error).__name__}: {error}") from error
+    summary = {**summary_header("steer", key, source), "warnings": [dict(w.as_dict(), points=1) for w in result.warnings],
+               "tables": sorted(result.tables), "result": result.summary}
+    check_finite(summary["result"], "steer")
+    normalised = {"title": loaded.spec.title, **loaded.identity}
+    metadata = run_metadata("steer", key, normalised)
+    with store.staging("steer", key) as staged:
+        import yaml
+
+        atomic_write_text(staged / "steer.yaml", yaml.safe_dump(normalised, sort_keys=False))
+        for name, columns in result.tables.items():
+            write_table(staged / f"{name}.parquet", columns, metadata)
+        summary["plots"] = draw_plots(SOLVERS["steer"], staged, summary, progress)
+        atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
+        final = store.commit(staged, "steer", key, replace=force)
+    return RunResult("steer", final, False, key, store.read_summary(final))

@@ -1,0 +1,143 @@
+"""afms steer (Sec 4.8): kernels, a constant field turning a swimmer the way m x b says, an unchanging
+schedule against bar2d, the controller reaching waypoints ahead and behind, schedule errors, the CLI."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from afms_cli import api
+from afms_cli.cli import build_app
+from afms_cli.physics import steering
+from tests.conftest import CONFIGS
+
+#: The Fig 4-3 sperm-like swimmer, coarse (N = 8, rtol 1e-5): ~0.01 s per period.
+SWIMMER = yaml.safe_load((CONFIGS / "fig4-3.yaml").read_text())
+SWIMMER.pop("title")
+SWIMMER["numerics"] = {"bars": 8, "rtol": 1e-5, "velocity_periods": 2}
+PUSH = [{"actuator": "acoustic_force", "periods": [0, 1], "value": "4 uN"}]
+
+
+def steer(tmp_path, **spec):
+    return api.steer({"swimmer": copy.deepcopy(SWIMMER), **spec}, runs_root=tmp_path)
+
+
+def test_magnetic_torque_is_m_cross_b():
+    assert steering.magnetic_torque(2e-9, 0.0, 0.01, math.pi / 2) == pytest.approx(2e-11)
+    assert steering.magnetic_torque(2e-9, math.pi / 2, 0.01, 0.0) == pytest.approx(-2e-11)
+    assert steering.magnetic_torque(2e-9, 1.0, 0.01, 1.0) == 0.0
+
+
+def test_geometry_kernels():
+    assert float(steering.wrap_angle(3 * math.pi / 2)) == pytest.approx(-math.pi / 2)
+    assert steering.path_length([[0, 0], [3, 4], [3, 5]]) == pytest.approx(6.0)
+    np.testing.assert_allclose(steering.polyline_distance([[1, 1], [3, 0], [-1, 0]], [[0, 0], [2, 0], [2, 2]]),
+                               [1.0, 1.0, 1.0])
+    assert steering.bearing([0, 0], [-1, 1]) == pytest.approx(3 * math.pi / 4)
+
+
+def test_a_constant_field_turns_the_magnet_onto_it(tmp_path):
+    """m along bar 1 (0 deg), b at 90 deg: m x b > 0 turns the swimmer anticlockwise until m is along b."""
+    run = steer(tmp_path, periods=200, magnet={"moment": "2e-9 A*m^2", "axis": "0 deg"},
+                schedule=[{"actuator": "force_y", "periods": [0, 200], "value": "0 uN"},
+                          {"actuator": "field_angle", "periods": [0, 200], "value": "90 deg"},
+                          {"actuator": "field_strength", "periods": [0, 200], "value": "10 mT"}])
+    trajectory = run.table("trajectory")
+    torque = trajectory["magnetic_torque_Nm"].to_numpy()
+    assert torque[0] == pytest.approx(2e-11, rel=1e-9)  # m b sin 90 deg at the start
+    body = np.unwrap(np.radians(trajectory["body_angle_deg"]))  # tip -> head = bar 1 + 180 deg
+    assert np.all(np.diff(body) >= -1e-9)  # anticlockwise throughout
+    assert math.degrees(body[-1]) == pytest.approx(180 + 90, abs=2.0)  # bar 1 (the magnet) now along b
+    assert abs(torque[-1]) < 0.05 * torque[0]
+
+
+def test_an_unchanging_schedule_swims_straight_and_matches_bar2d(tmp_path):
+    run = steer(tmp_path, periods=12, schedule=[{"actuator": "acoustic_force", "periods": [0, 12], "value": "4 uN"},
+                                                 {"actuator": "acoustic_angle", "periods": [0, 12], "value": "90 deg"}])
+    headings = run.table("periods")["heading_deg"].to_numpy()[4:]
+    assert np.ptp(headings) < 0.5
+    plain = copy.deepcopy(SWIMMER)
+    plain["actuation"] = {"frequency": "1000 Hz", "force_y": {"amplitude": "4 uN", "phase": "0 deg"}}
+    plain["numerics"] = {**plain["numerics"], "periods": 12}
+    reference = api.bar2d(plain, runs_root=tmp_path).table("trajectory")
+    # the same integration up to the step choices (cos 90 deg is 6e-17, not 0): agreement to rtol 1e-5
+    np.testing.assert_allclose(run.table("trajectory")["x_um"], reference["x_um"], rtol=1e-4, atol=1e-2)
+    np.testing.assert_allclose(run.table("trajectory")["y_um"], reference["y_um"], rtol=1e-4, atol=1e-2)
+
+
+@pytest.mark.parametrize("target", [(-300e-6, 0.0), (300e-6, 0.0)], ids=["ahead", "behind"])
+def test_the_controller_reaches_a_waypoint(tmp_path, target):
+    navigation = {"waypoints": [[f"{target[0]} m", f"{target[1]} m"]], "actuators": "acoustic+magnetic",
+                  "acoustic_force": "4 uN", "field_strength": "10 mT", "arrival_radius": "40 um", "max_turn_rate": "10 deg"}
+    run = steer(tmp_path, periods=200, magnet={"moment": "2e-9 A*m^2"}, navigation=navigation)
+    assert run.result["waypoints_reached"] == 1 and run.result["arrived"]
+    end = run.table("trajectory")[["x_um", "y_um"]].to_numpy()
+    assert np.hypot(*(end - np.array(target) * 1e6).T).min() < 40.0
+    if target[0] < 0:  # straight ahead: no detour
+        assert run.result["max_cross_track_um"] < 30.0
+
+
+@pytest.fixture
+def app():
+    return build_app()
+
+
+def invoke(app, *args):
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+def write(tmp_path, spec):
+    path = tmp_path / "steer.yaml"
+    path.write_text(yaml.safe_dump({"swimmer": copy.deepcopy(SWIMMER), **spec}))
+    return path
+
+
+def test_steer_cli_json_keys_and_cache(tmp_path, app):
+    navigation = {"waypoints": [["-100 um", "0 um"]], "actuators": "acoustic+magnetic", "acoustic_force": "4 uN",
+                  "field_strength": "10 mT", "arrival_radius": "30 um"}
+    path = write(tmp_path, {"periods": 40, "magnet": {"moment": "2e-9 A*m^2"}, "navigation": navigation})
+    result = invoke(app, "steer", path, "--json", "--runs", tmp_path / "runs")
+    assert result.exit_code == 0, result.output
+    payload = json.loads(result.stdout)
+    for key in ("final_heading_deg", "path_length_um", "waypoints_reached", "max_cross_track_um"):
+        assert isinstance(payload[key], (int, float)), key
+    folder = tmp_path / "runs" / "steer" / payload["case_hash"]
+    for name in ("trajectory.parquet", "periods.parquet", "waypoints.parquet", "heading.png", "path.png"):
+        assert (folder / name).exists(), name
+    assert json.loads(invoke(app, "steer", path, "--json", "--runs", tmp_path / "runs").stdout)["cached"] is True
+
+
+@pytest.mark.parametrize("schedule, expected", [
+    ([*PUSH, {"actuator": "acoustic_angle", "periods": [0, 10], "value": "90 deg"},
+      {"actuator": "acoustic_angle", "periods": [5, 20], "value": "60 deg"}], "overlap"),
+    ([*PUSH, {"actuator": "acoustic_angle", "periods": [0, 10], "value": "90 deg"},
+      {"actuator": "acoustic_angle", "periods": [12, 20], "value": "60 deg"}], "has a gap between periods 10 and 12"),
+    ([*PUSH, {"actuator": "sound_angle", "periods": [0, 10], "value": "90 deg"}], "actuator"),
+    ([*PUSH, {"actuator": "acoustic_angle", "periods": [2, 10], "value": "90 deg"}], "it needs a value from period 0"),
+    ([*PUSH, {"actuator": "torque", "periods": [0, 10], "value": "1 uN"}], "expected a torque"),
+    ([{"actuator": "acoustic_angle", "periods": [0, 10], "value": "90 deg"}], "nothing propels the swimmer"),
+    ([*PUSH, {"actuator": "field_angle", "periods": [0, 10], "value": "90 deg"}], "give magnet"),
+])
+def test_schedule_errors_are_one_line_exit_2(tmp_path, app, schedule, expected):
+    path = write(tmp_path, {"periods": 20, "schedule": schedule})
+    result = invoke(app, "steer", path, "--runs", tmp_path / "runs")
+    assert result.exit_code == 2, result.output
+    lines = [line for line in result.stderr.splitlines() if line.startswith("error:")]
+    assert len(lines) == 1 and expected in lines[0], result.stderr
+    assert not (tmp_path / "runs").exists()
+
+
+def test_a_cross_flow_disturbs_but_the_controller_still_arrives(tmp_path):
+    navigation = {"waypoints": [["-300 um", "0 um"]], "actuators": "acoustic+magnetic", "acoustic_force": "4 uN",
+                  "field_strength": "10 mT", "arrival_radius": "40 um", "max_turn_rate": "10 deg"}
+    calm = steer(tmp_path, periods=150, magnet={"moment": "2e-9 A*m^2"}, navigation=navigation)
+    windy = steer(tmp_path, periods=150, magnet={"moment": "2e-9 A*m^2"}, navigation=navigation,
+                  flow={"velocity_y": "1 mm/s"})
+    assert windy.result["arrived"]
+    assert windy.result["max_cross_track_um"] > calm.result["max_cross_track_um"]
