@@ -54,8 +54,8 @@ reproduce3: chapter3
 	$(PYTHON) reproduction/chapter3.py
 	$(PYTHON) reproduction/chapter3_sweeps.py
 
-# Chapter 4 (grows with issue #6): the bar-joint model's case files, the Fig 4-7 N study and the K fits
-# against the FSI numbers of the text (configs/fsi/, afms fitk).
+# Chapter 4: the bar-joint model's case files, the Fig 4-7 N study, the K fits against the FSI numbers
+# of the text (configs/fsi/, afms fitk) and the Sec 4.8 manoeuvres and a navigation demo (afms steer).
 chapter4:
 	$(AFMS) bar2d configs/fig4-2.yaml
 	$(AFMS) bar2d configs/fig4-3.yaml
@@ -67,6 +67,9 @@ chapter4:
 	$(AFMS) fitk configs/fsi/fig4-12.yaml
 	$(AFMS) fitk configs/fsi/table4-1.yaml
 	$(AFMS) fitk configs/fsi/table5-1.yaml
+	$(AFMS) steer configs/fig4-20.yaml
+	$(AFMS) steer configs/fig4-22.yaml
+	$(AFMS) steer configs/navigate-demo.yaml
 
 # Prints each Chapter 4 number of the thesis beside ours (the table kept in REPRODUCTION.md).
 reproduce4: chapter4
@@ -78,6 +81,7 @@ bench:
 	$(PYTHON) benchmarks/bench_sweep.py
 	$(PYTHON) benchmarks/bench_bar2d.py
 	$(PYTHON) benchmarks/bench_fitk.py
+	$(PYTHON) benchmarks/bench_steer.py
 
 clean-runs:
 	rm -rf runs

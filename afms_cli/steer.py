@@ -67,6 +67,8 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
         swimmer_raw["actuation"] = {key: value for key, value in actuation.items() if key not in REPLACED}
         if spec.flow is not None:
             swimmer_raw["flow"] = copy.deepcopy(spec.flow)
+        if spec.initial is not None:
+            swimmer_raw["initial"] = copy.deepcopy(spec.initial)
         if spec.numerics:
             swimmer_raw["numerics"] = {**(swimmer_raw.get("numerics") or {}), **spec.numerics}
         swimmer_raw = resolve_k_formulas(swimmer_raw, swimmer_folder)

@@ -5,6 +5,7 @@ title: "Figs 4-20/4-21 / Sec 4.8: steering by acoustics alone, wave vector 90 ->
 # fluid oscillates along the wave vector with A_acou = 20 um / 1.67 = 12 um (Sec 4.8: the head's
 # amplitude is about 1.67 A_acou), in phase with the force (the thesis does not give the phase).
 swimmer: fig4-3.yaml
+initial: {angle: 180 deg}  # head on the right, swimming along +x, as in the thesis's figures
 periods: 220
 schedule:
   - {actuator: acoustic_force, periods: [0, 220], value: 4 uN}

@@ -3,6 +3,7 @@ title: "Figs 4-22/4-23 / Sec 4.8: magneto-acoustic turn (torque 2e-11 N m from p
 # F_y falls and F_x rises linearly between periods 60 and 70; a magnetic torque of 2e-11 N m (5 particles
 # at 10 mT) acts from period 30 to 60, given directly. 100 periods (Fig 4-23).
 swimmer: fig4-3.yaml
+initial: {angle: 180 deg}  # head on the right, swimming along +x, as in the thesis's figures
 periods: 100
 schedule:
   - {actuator: force_y, periods: [0, 60], value: 4 uN}

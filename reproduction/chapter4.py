@@ -150,6 +150,28 @@ def fit_rows() -> None:
         "note J")
 
 
+
+def steer_rows() -> None:
+    print()
+    print("| quantity | published | ours | note |")
+    print("| --- | --- | --- | --- |")
+    periods = api.steer(CONFIGS / "fig4-20.yaml").table("periods")
+    body = np.degrees(np.unwrap(np.radians(periods["body_angle_deg"].to_numpy())))
+    heading = periods["heading_deg"].to_numpy()
+    row("Fig 4-20: swimmer angle after the wave vector turns 90 -> 60 deg (period 10)", "around 5 deg",
+        f"{body[9]:.2f} deg", "note K")
+    row("Fig 4-20: swimmer angle after 100 periods at 60 deg (period 110)", "close to 60 deg", f"{body[109]:.2f} deg", "note K")
+    row("Fig 4-21: path after the wave vector turns to 150 deg (periods 121-150)", "along the straight line of 60 deg",
+        f"heading {heading[120:150].mean():.2f} deg (range {heading[120:150].min():.2f} to {heading[120:150].max():.2f}); "
+        f"body {body[149]:.2f} deg at period 150, {body[219]:.2f} deg at 220", "note K")
+    magneto = api.steer(CONFIGS / "fig4-22.yaml").table("periods")
+    turn = np.degrees(np.unwrap(np.radians(magneto["body_angle_deg"].to_numpy())))
+    row("Figs 4-22/4-23: magneto-acoustic turn (2e-11 N m, periods 30-60)", "a turn (figure only)",
+        f"body angle {turn[29]:.1f} -> {turn[59]:.1f} deg during the torque, {turn[99]:.1f} deg at period 100; heading "
+        f"{magneto['heading_deg'].iloc[99]:.1f} deg at the end", "note K")
+
+
 if __name__ == "__main__":
     main()
     fit_rows()
+    steer_rows()

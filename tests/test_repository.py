@@ -26,6 +26,11 @@ def test_every_case_file_is_run_by_a_make_target():
 
 @pytest.mark.parametrize("command, path", make_targets())
 def test_every_case_file_validates(command, path):
+    if command == "steer":
+        from afms_cli.steer import load_steer
+
+        assert load_steer(REPO / path).spec.periods
+        return
     if command == "fitk":
         from afms_cli.fitk import load_fit
 

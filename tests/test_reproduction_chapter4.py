@@ -66,3 +66,12 @@ def test_table_5_1_shared_K(runs_root):
     assert result["shared"]["rms_rel_error"] == pytest.approx(0.028, abs=2e-3)
     Ks = [fit["K"] for fit in result["fits"]]
     assert Ks == sorted(Ks)  # K rises slowly with the amplitude
+
+
+def test_fig_4_20_acoustic_manoeuvre(runs_root):
+    """Note K: about 5 deg after the first turn, close to 60 deg after 100 periods, then a line at ~60 deg."""
+    periods = api.steer(CONFIGS / "fig4-20.yaml", runs_root=runs_root).table("periods")
+    body = np.degrees(np.unwrap(np.radians(periods["body_angle_deg"].to_numpy())))
+    assert body[9] == pytest.approx(4.33, abs=0.05)
+    assert body[109] == pytest.approx(55.58, abs=0.05)
+    assert periods["heading_deg"].to_numpy()[120:150].mean() == pytest.approx(61.45, abs=0.1)

@@ -128,6 +128,7 @@ class SteerFile(Section):
     navigation: Navigation | None = None
     numerics: dict[str, Any] = Field(default_factory=dict, title="overrides of the swimmer's numerics (bars, rtol, ...)")
     flow: dict[str, Any] | None = Field(None, title="a disturbance: the swimmer's flow section (uniform, acoustic) replaced")
+    initial: dict[str, Any] | None = Field(None, title="the swimmer's initial section replaced ({angle: 180 deg}: head on the right)")
     outputs: SteerOutputs = SteerOutputs()
 
     @model_validator(mode="after")

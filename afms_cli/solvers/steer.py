@@ -78,7 +78,7 @@ class Actuation:
 
     schedules: dict
     commands: dict = field(default_factory=dict)  # name -> {period index: value}
-    _last: tuple | None = None  # (t, head force) of the latest call
+    _last: tuple | None = None  # (t, head force, wave angle) of the latest call
 
     def value(self, name: str, t: float) -> float:
         commanded = self.commands.get(name)
@@ -94,6 +94,11 @@ class Actuation:
         self.commands.setdefault(name, {})[period] = value
         self._last = None
 
+    def wave_angle(self, t: float) -> float:
+        """The wave vector's angle (rad), from the cache of the latest head force when it is at t."""
+        self.head_force(t)
+        return self._last[2]
+
     def head_force(self, t: float) -> tuple[float, float]:
         """(F_x, F_y) amplitudes in N (before the carrier cos omega t); the last time's is reused."""
         if self._last is not None and self._last[0] == t:
@@ -101,7 +106,7 @@ class Actuation:
         angle = self.value("acoustic_angle", t)
         amplitude = self.value("acoustic_force", t)
         force = (amplitude * math.cos(angle) + self.value("force_x", t), amplitude * math.sin(angle) + self.value("force_y", t))
-        self._last = (t, force)
+        self._last = (t, force, angle)
         return force
 
 
@@ -146,14 +151,14 @@ class SteeringFlow:
     phase: float  # rad
 
     def at(self, q: np.ndarray, lever: np.ndarray, t: float) -> bar_joint.Flow:
-        angle = self.actuation.value("acoustic_angle", t)
-        direction = np.array([math.cos(angle), math.sin(angle)])
-        u = -2 * math.pi * self.amplitude * math.sin(2 * math.pi * t + self.phase) * direction  # dA/dt~
+        angle = self.actuation.wave_angle(t)
+        speed = -2 * math.pi * self.amplitude * math.sin(2 * math.pi * t + self.phase)  # dA/dt~
+        u = np.array([speed * math.cos(angle), speed * math.sin(angle)])
         bars = q.shape[0] - 2
         if self.base is not None:
             flow = self.base.at(q, lever, t)
             return bar_joint.Flow(flow.bars + u, flow.bars_gradient, flow.head + u, flow.head_gradient)
-        return bar_joint.Flow(np.tile(u, (bars, 1)), np.zeros((bars, 2, 2)), u.copy(), np.zeros((2, 2)))
+        return bar_joint.Flow(np.broadcast_to(u, (bars, 2)), np.zeros((bars, 2, 2)), u, np.zeros((2, 2)))
 
 
 class SteeringDynamics(bar2d.Dynamics):
@@ -282,11 +287,14 @@ def _results(spec, case, model, dynamics, actuation, controller, run) -> PointRe
     l, f = model.scales.length, model.scales.frequency
     samples = case.numerics.samples_per_period
     head = run.q[:, :2] * l
-    tips = np.array([bar_joint.nodes(q, 1.0, model.chain.head_radius)[-1] for q in run.q]) * l
+    theta = run.q[:, 2:]  # the tip: root + 2l sum of the bar tangents (physics.bar_joint.nodes, all samples at once)
+    tips = (run.q[:, :2] + model.chain.head_radius * np.column_stack([np.cos(theta[:, 0]), np.sin(theta[:, 0])])
+            + 2.0 * np.column_stack([np.cos(theta).sum(axis=1), np.sin(theta).sum(axis=1)])) * l
     body = np.arctan2(head[:, 1] - tips[:, 1], head[:, 0] - tips[:, 0])  # tip to head
     t = run.t
     force = np.array([actuation.head_force(ti) for ti in t], float)
-    magnetic = np.array([dynamics.magnetic_torque(ti, qi) for ti, qi in zip(t, run.q)])
+    magnetic = (np.array([dynamics.magnetic_torque(ti, qi) for ti, qi in zip(t, run.q)]) if spec.magnet is not None
+                else np.zeros(t.size))
     direct = np.array([actuation.value("torque", ti) for ti in t])
     trajectory = {
         "t_s": t / f, "period": t, "x_um": head[:, 0] * 1e6, "y_um": head[:, 1] * 1e6,
