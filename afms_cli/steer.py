@@ -76,12 +76,16 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
             swimmer = _validate(swimmer_raw, Bar2DCase, "")
         except CaseError as error:
             raise CaseError([f"swimmer.{problem}" for problem in error.problems]) from None
-        if spec.outputs.frames > spec.periods * swimmer.numerics.samples_per_period + 1:
-            raise CaseError(f"outputs.frames: {spec.outputs.frames} is more than the run's samples")
+        if swimmer.numerics.formulation == "full":
+            raise CaseError("swimmer.numerics.formulation: steer runs the reduced formulation (the magnet's torque "
+                            "is added there); remove formulation: full")
     except CaseError as error:
         raise CaseError(error.problems, source=origin) from None
-    identity = spec.model_dump(mode="json", exclude_none=True, exclude={"title"})
-    identity["swimmer"] = swimmer.model_dump(mode="json", exclude_none=True)
+    from afms_cli.solvers.steer import swimmer_case
+
+    # flow, initial and numerics are in the swimmer's normalised case (its periods set by the steering)
+    identity = spec.model_dump(mode="json", exclude_none=True, exclude={"title", "flow", "initial", "numerics"})
+    identity["swimmer"] = swimmer_case(spec, swimmer).model_dump(mode="json", exclude_none=True)
     return LoadedSteer(spec, swimmer, identity)
 
 

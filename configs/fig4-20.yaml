@@ -14,4 +14,4 @@ schedule:
   - {actuator: acoustic_angle, periods: [110, 120], ramp: [60 deg, 150 deg]}
   - {actuator: acoustic_angle, periods: [120, 220], value: 150 deg}
 acoustic_fluid: {amplitude: 12 um}
-numerics: {rtol: 1e-5}  # the angles to 0.02 deg of rtol 1e-6 (BENCHMARKS.md)
+numerics: {rtol: 1e-5}  # the angles to 0.01 deg of rtol 1e-6 at periods 10 and 110, 0.25 deg at 220 (BENCHMARKS.md)

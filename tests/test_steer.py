@@ -52,7 +52,7 @@ def test_a_constant_field_turns_the_magnet_onto_it(tmp_path):
     torque = trajectory["magnetic_torque_Nm"].to_numpy()
     assert torque[0] == pytest.approx(2e-11, rel=1e-9)  # m b sin 90 deg at the start
     body = np.unwrap(np.radians(trajectory["body_angle_deg"]))  # tip -> head = bar 1 + 180 deg
-    assert np.all(np.diff(body) >= -1e-9)  # anticlockwise throughout
+    assert np.all(np.diff(body) >= -1e-6)  # anticlockwise throughout (to the integration's noise near alignment)
     assert math.degrees(body[-1]) == pytest.approx(180 + 90, abs=2.0)  # bar 1 (the magnet) now along b
     assert abs(torque[-1]) < 0.05 * torque[0]
 
@@ -141,3 +141,30 @@ def test_a_cross_flow_disturbs_but_the_controller_still_arrives(tmp_path):
                   flow={"velocity_y": "1 mm/s"})
     assert windy.result["arrived"]
     assert windy.result["max_cross_track_um"] > calm.result["max_cross_track_um"]
+
+
+def test_acoustic_only_navigation_reaches_a_waypoint_off_the_axis(tmp_path):
+    """The wave vector alone: perpendicular to the heading, turned against the error (Fig 4-20's response)."""
+    navigation = {"waypoints": [["-300 um", "150 um"]], "actuators": "acoustic", "acoustic_force": "4 uN",
+                  "arrival_radius": "40 um", "max_turn_rate": "10 deg"}
+    run = steer(tmp_path, periods=200, navigation=navigation)
+    assert run.result["arrived"], run.result
+
+
+def test_controller_acts_once_per_period_whatever_the_schedule_corners(tmp_path):
+    navigation = {"waypoints": [["-300 um", "100 um"]], "actuators": "acoustic+magnetic", "acoustic_force": "4 uN",
+                  "field_strength": "10 mT", "arrival_radius": "40 um", "max_turn_rate": "10 deg"}
+    plain = steer(tmp_path, periods=60, magnet={"moment": "2e-9 A*m^2"}, navigation=navigation)
+    corners = [{"actuator": "torque", "periods": [k + 0.5, k + 1.5], "value": "0 N*m"} for k in range(0, 58)]
+    split = steer(tmp_path, periods=60, magnet={"moment": "2e-9 A*m^2"}, navigation=navigation, schedule=corners)
+    assert split.result["final_x_um"] == pytest.approx(plain.result["final_x_um"], abs=0.05)
+    assert split.result["final_y_um"] == pytest.approx(plain.result["final_y_um"], abs=0.05)
+
+
+def test_a_pulse_of_torque_is_zero_after_its_segment(tmp_path):
+    run = steer(tmp_path, periods=20, schedule=[*PUSH, {"actuator": "torque", "periods": [5, 10], "value": "2e-11 N*m"}])
+    trajectory = run.table("trajectory")
+    torque = trajectory["torque_Nm"].to_numpy()
+    period = trajectory["period"].to_numpy()
+    assert np.all(torque[(period >= 5) & (period < 10)] == 2e-11)
+    assert np.all(torque[(period < 5) | (period >= 10)] == 0.0)

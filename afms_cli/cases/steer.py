@@ -8,7 +8,7 @@
     schedule:                        # per actuator, segments from period 0 on, without gaps or overlaps;
       - {actuator: acoustic_force, periods: [0, 220], value: 4 uN}      # the last value holds afterwards
       - {actuator: acoustic_angle, periods: [0, 10], ramp: [90 deg, 60 deg]}
-      - {actuator: torque, periods: [30, 60], value: 2e-11 N*m}         # (a torque before 30 is 0)
+      - {actuator: torque, periods: [30, 60], value: 2e-11 N*m}         # a pulse: 0 before 30 and after 60
     magnet: {moment: 1e-9 A*m^2, axis: 0 deg}   # m x b with the easy axis fixed to the head (bar 1)
     acoustic_fluid: {amplitude: 12 um}          # the fluid oscillates along the wave vector, u = dA/dt
     navigation:                      # closed loop instead of the angle schedules
@@ -20,14 +20,15 @@ Actuators: acoustic_force (the head force's amplitude along the wave vector, N),
 wave vector's direction, anticlockwise from x), force_x and force_y (harmonic amplitudes added to the
 acoustic force, N: the head force is (F_ac d + (F_x, F_y)) cos(omega t), Sec 4.8), torque (a direct
 head torque, N m), field_angle and field_strength (the magnetic field b, with `magnet`). An actuator
-without segments is 0 (acoustic_angle: 90 deg); the first segment of one starts at period 0 unless the
-actuator is 0 before it (force_x, force_y, torque: a leading gap is 0). The swimmer case's own head
+without segments is 0 (acoustic_angle: 90 deg). force_x, force_y, torque and field_strength are 0 outside
+their segments (pulses); acoustic_force and the angles need a segment from period 0 and hold their last
+value after their last segment. The swimmer case's own head
 force, torque, target_y0a and head_motion are replaced by the steering.
 """
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 from pydantic import Field, TypeAdapter, ValidationError, model_validator
 
@@ -46,7 +47,7 @@ ACTUATORS = {
 }
 #: Actuators that are 0 before their first segment (the others need one from period 0).
 ZERO_BEFORE = ("force_x", "force_y", "torque", "field_strength")
-Position = quantity("position", "m")
+Position = quantity("position", "m", bare_allowed=False)
 MagneticMoment = quantity("magnetic moment", "A*m^2", gt=0.0)
 TurnRate = quantity("turn rate (angle per period)", "deg", gt=0.0, bare_allowed=False)
 
@@ -106,7 +107,7 @@ class Navigation(Section):
     field_strength: quantity("magnetic field", "T", gt=0.0) | None = Field(None, title="|b| (acoustic+magnetic)")
     arrival_radius: quantity("length", "m", gt=0.0) = Field(title="a waypoint is reached within this distance")
     max_turn_rate: TurnRate = Field(30.0, title="largest change of a commanded angle per period")
-    gain: number(gt=0.0) = Field(1.0, title="acoustic only: feedback turn of the wave vector / heading error")
+    gain: number(gt=0.0) = Field(1.0, title="acoustic only: turn of the wave vector against the heading error, per unit error")
 
 
 class SteerOutputs(Section):
@@ -118,6 +119,8 @@ class SteerOutputs(Section):
 
 class SteerFile(Section):
     """An `afms steer` file."""
+
+    case_expansions: ClassVar[bool] = False  # no scan/series at its top level (load.format_validation_error)
 
     title: str | None = None
     swimmer: str | dict[str, Any] = Field(title="bar2d case (path relative to this file, or a mapping)")
@@ -160,6 +163,8 @@ class SteerFile(Section):
             controlled = {"acoustic_angle", "acoustic_force", "field_angle", "field_strength"} & set(by_actuator)
             if controlled:
                 raise ValueError(f"navigation commands {', '.join(sorted(controlled))}: remove them from the schedule")
+            if self.navigation.actuators == "acoustic" and self.navigation.field_strength is not None:
+                raise ValueError("navigation.field_strength steers a magnet: use actuators acoustic+magnetic or remove it")
             if self.navigation.actuators == "acoustic+magnetic":
                 if self.magnet is None or self.navigation.field_strength is None:
                     raise ValueError("navigation with actuators acoustic+magnetic needs magnet and "

@@ -69,6 +69,12 @@ def _path(folder: Path, summary: dict) -> str:
         vertices = np.vstack([start, waypoints[["x_um", "y_um"]].to_numpy()])
         ax.plot(vertices[:, 0], vertices[:, 1], "k--", lw=0.8, label="planned path")
         ax.plot(waypoints["x_um"], waypoints["y_um"], "ks", ms=5, label="waypoints")
+        radius = summary["result"].get("arrival_radius_um")
+        if radius:
+            from matplotlib.patches import Circle
+
+            for x, y in zip(waypoints["x_um"], waypoints["y_um"]):
+                ax.add_patch(Circle((x, y), radius, fill=False, ls=":", color="k", lw=0.8))
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (um)")
     ax.set_ylabel("y (um)")
@@ -99,7 +105,7 @@ def _animation(folder: Path) -> str:
     def draw(k):
         group = groups[k]
         line.set_data(group["x_um"], group["y_um"])
-        head.set_data(group["x_um"].iloc[:1], group["y_um"].iloc[:1])
+        head.set_data(group["head_x_um"].iloc[:1], group["head_y_um"].iloc[:1])
         label.set_text(f"period {group['period'].iloc[0]:.1f}")
         return line, head, label
 

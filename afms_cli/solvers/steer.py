@@ -15,8 +15,10 @@ next one once the head is within the arrival radius). With a magnet (actuators a
 field is turned, by at most max_turn_rate per period, towards the direction that aligns bar 1 with the
 desired heading (the magnet pulls the easy axis onto b), and the wave vector is kept perpendicular to the
 desired heading (Sec 4.8: the swimmer moves perpendicular to the head force). Acoustic only, the wave
-vector is set perpendicular to the desired heading and corrected by gain x the heading error, rate
-limited. The controller assumes the swimmer is slow against one period (it acts on period averages) and
+vector is set perpendicular to the current heading and turned against the heading error by gain x the
+error, rate limited: a swimmer turns opposite to a turn of the wave vector (Fig 4-20: the wave from 90 to
+60 deg turns the swimmer from 0 to +5 deg and on towards 60). After the last waypoint the acoustic force
+and the field are switched off. The controller assumes the swimmer is slow against one period (it acts on period averages) and
 that it swims head first.
 """
 
@@ -48,6 +50,7 @@ class Schedule:
 
     segments: list  # (start, stop, first, last), sorted, contiguous
     before: float  # value before the first segment
+    pulse: bool = False  # 0 after the last segment (forces, torque, field strength) instead of holding
 
     def __call__(self, t: float) -> float:
         if not self.segments or t < self.segments[0][0]:
@@ -55,7 +58,7 @@ class Schedule:
         for start, stop, first, last in self.segments:
             if t < stop:
                 return first + (last - first) * (t - start) / (stop - start)
-        return self.segments[-1][3]
+        return 0.0 if self.pulse else self.segments[-1][3]
 
 
 def schedules(spec: SteerFile) -> dict[str, Schedule]:
@@ -68,7 +71,7 @@ def schedules(spec: SteerFile) -> dict[str, Schedule]:
         before = 0.0 if (name in ZERO_BEFORE or not segments) else segments[0][2]
         if not segments:
             before = DEFAULTS.get(name, 0.0)
-        out[name] = Schedule(segments, before)
+        out[name] = Schedule(segments, before, pulse=name in ZERO_BEFORE)
     return out
 
 
@@ -199,13 +202,21 @@ class Controller:
     field_angle: float | None = None
     wave_angle: float | None = None
 
+    def arrivals(self, t: float, q: np.ndarray) -> None:
+        """Count the waypoints the head is within reach of at time t (also called at the run's end)."""
+        position = q[:2] * self.length_scale
+        waypoints = self.spec.waypoints
+        while self.index < len(waypoints) and np.hypot(*(position - np.array(waypoints[self.index]))) < self.spec.arrival_radius:
+            self.reached.append(int(round(t)))
+            self.index += 1
+
     def __call__(self, t: float, q: np.ndarray) -> None:
+        if abs(t - round(t)) > 1e-9:  # a schedule's corner inside a period: the controller acts once per period
+            return
         period = int(round(t))
         position = q[:2] * self.length_scale
         waypoints = [np.array(w) for w in self.spec.waypoints]
-        while self.index < len(waypoints) and np.hypot(*(position - waypoints[self.index])) < self.spec.arrival_radius:
-            self.reached.append(period)
-            self.index += 1
+        self.arrivals(t, q)
         body = q[2] + math.pi  # head first: the swimmer moves against bar 1's direction
         heading = body
         if self.last_position is not None and np.hypot(*(position - self.last_position)) > 1e-3 * self.spec.arrival_radius:
@@ -213,8 +224,10 @@ class Controller:
         self.last_position = position
         rate = math.radians(self.spec.max_turn_rate)
         command = self.actuation.command
-        if self.index >= len(waypoints):  # arrived: stop propelling
+        if self.index >= len(waypoints):  # arrived: stop propelling and steering
             command("acoustic_force", period, 0.0)
+            if self.spec.actuators == "acoustic+magnetic":
+                command("field_strength", period, 0.0)
             return
         desired = steering.bearing(position, waypoints[self.index])
         error = float(steering.wrap_angle(desired - heading))
@@ -225,8 +238,8 @@ class Controller:
             command("field_angle", period, self.field_angle)
             command("field_strength", period, self.spec.field_strength)
             target_wave = desired + math.pi / 2
-        else:
-            target_wave = desired + math.pi / 2 - self.spec.gain * error
+        else:  # perpendicular to the current heading, turned against the error (the swimmer turns against the wave, Fig 4-20)
+            target_wave = heading + math.pi / 2 - self.spec.gain * error
         self.wave_angle = _turn_towards(self.wave_angle, target_wave, rate, start=body + math.pi / 2)
         command("acoustic_angle", period, self.wave_angle)
 
@@ -280,6 +293,8 @@ def _solve(spec: SteerFile, case: Bar2DCase, progress) -> PointResult:
     run = bar2d.integrate(model, case, dynamics=dynamics, on_edge=controller)
     if not np.all(np.isfinite(run.q)):
         raise SolverError("steer: the state is not finite")
+    if controller is not None:
+        controller.arrivals(run.t[-1], run.q[-1])  # a waypoint reached in the last period counts
     return _results(spec, case, model, dynamics, actuation, controller, run)
 
 
@@ -315,7 +330,7 @@ def _results(spec, case, model, dynamics, actuation, controller, run) -> PointRe
         "V_um_s": np.hypot(steps[:, 0], steps[:, 1]) * f * 1e6,
         "acoustic_angle_deg": trajectory["acoustic_angle_deg"][::samples][:-1],
     }
-    # work of the head force and torque on the head, over the run (trapezoidal in the samples)
+    # work of the head force and torque on the head (trapezoidal in the samples: ~1 % low at 32 per period)
     velocity = np.gradient(head, run.t / f, axis=0)
     omega = np.gradient(run.q[:, 2], run.t / f)
     carrier = np.cos(2 * np.pi * t)
@@ -338,6 +353,7 @@ def _results(spec, case, model, dynamics, actuation, controller, run) -> PointRe
         waypoints = np.array(spec.navigation.waypoints)
         vertices = np.vstack([head[:1], waypoints])
         summary["waypoints"] = len(waypoints)
+        summary["arrival_radius_um"] = spec.navigation.arrival_radius * 1e6
         summary["waypoints_reached"] = len(controller.reached)
         summary["arrived"] = len(controller.reached) == len(waypoints)
         summary["periods_to_waypoints"] = list(controller.reached)
@@ -359,9 +375,10 @@ def _results(spec, case, model, dynamics, actuation, controller, run) -> PointRe
 
 def _frames(spec, model, run) -> dict:
     """Node positions of the swimmer at `outputs.frames` instants spread over the run (for the animation)."""
-    count = spec.outputs.frames
+    count = min(spec.outputs.frames, len(run.t))
     rows = np.unique(np.round(np.linspace(0, len(run.t) - 1, count)).astype(int))
-    columns: dict[str, list] = {"frame": [], "t_s": [], "period": [], "node": [], "x_um": [], "y_um": []}
+    columns: dict[str, list] = {"frame": [], "t_s": [], "period": [], "node": [], "x_um": [], "y_um": [],
+                                "head_x_um": [], "head_y_um": []}
     l, f = model.scales.length, model.scales.frequency
     for k, row in enumerate(rows):
         points = bar_joint.nodes(run.q[row], 1.0, model.chain.head_radius) * l * 1e6
@@ -372,4 +389,6 @@ def _frames(spec, model, run) -> dict:
         columns["node"].extend(range(n))
         columns["x_um"].extend(points[:, 0])
         columns["y_um"].extend(points[:, 1])
+        columns["head_x_um"].extend([run.q[row, 0] * l * 1e6] * n)
+        columns["head_y_um"].extend([run.q[row, 1] * l * 1e6] * n)
     return {key: np.asarray(value) for key, value in columns.items()}
