@@ -168,3 +168,31 @@ def test_a_pulse_of_torque_is_zero_after_its_segment(tmp_path):
     period = trajectory["period"].to_numpy()
     assert np.all(torque[(period >= 5) & (period < 10)] == 2e-11)
     assert np.all(torque[(period < 5) | (period >= 10)] == 0.0)
+
+
+def test_the_jacobian_with_a_magnet_matches_finite_differences():
+    import dataclasses
+
+    from afms_cli.cases.bar2d import Bar2DCase
+    from afms_cli.cases.steer import SteerFile
+    from afms_cli.solvers import bar2d, steer as steering_solver
+
+    spec = SteerFile.model_validate({"swimmer": "unused", "periods": 5, "magnet": {"moment": "2e-9 A*m^2", "axis": "20 deg"},
+                                     "schedule": [*PUSH, {"actuator": "field_angle", "periods": [0, 5], "value": "70 deg"},
+                                                  {"actuator": "field_strength", "periods": [0, 5], "value": "10 mT"}]})
+    raw = copy.deepcopy(SWIMMER)
+    raw["actuation"] = {"frequency": "1000 Hz"}
+    case = Bar2DCase.model_validate(raw)
+    base = bar2d.build_model(case)
+    actuation = steering_solver.Actuation(steering_solver.schedules(spec))
+    model = dataclasses.replace(base, force_x=steering_solver.CarriedForce(actuation, 0, base.scales.force),
+                                force_y=steering_solver.CarriedForce(actuation, 1, base.scales.force),
+                                torque=steering_solver.DirectTorque(actuation, base.scales.torque))
+    dynamics = steering_solver.SteeringDynamics(model, actuation, spec.magnet)
+    rng = np.random.default_rng(20261214)
+    y = np.concatenate([[0.3, -0.2], 0.4 + 0.1 * rng.standard_normal(case.numerics.bars)])
+    t = 0.37
+    J = dynamics.jacobian(t, y)
+    h = 1e-6
+    numeric = np.column_stack([(dynamics.rhs(t, y + h * e) - dynamics.rhs(t, y - h * e)) / (2 * h) for e in np.eye(y.size)])
+    np.testing.assert_allclose(J, numeric, rtol=1e-5, atol=1e-6 * np.abs(numeric).max())

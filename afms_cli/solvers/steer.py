@@ -4,7 +4,8 @@ The swimmer is a bar2d case, solved by solvers.bar2d in its Appendix C units (l,
 the actuation (Sec 4.8): the head force is (F_ac(t) d(t) + (F_x(t), F_y(t))) cos(omega t), with d(t) the
 unit vector of the acoustic wave vector's angle; the head torque is a direct torque tau(t) plus, with a
 magnet, m x b = m b(t) sin(phi_b(t) - theta_1 - axis) (physics.steering; the easy axis turns with the
-head, which is fixed to bar 1, so this torque depends on the state and is added in the right-hand side);
+head, which is fixed to bar 1, so this torque depends on the state and is added in the right-hand side,
+its derivative in the analytic Jacobian);
 with `acoustic_fluid`, the fluid oscillates along d(t) too, u = dA/dt of A d cos(omega t + phase)
 (infinite wavelength), on top of the swimmer case's own flow (a disturbance). Schedules are piecewise
 linear in acoustic periods; the integration is split at their corners.
@@ -178,6 +179,20 @@ class SteeringDynamics(bar2d.Dynamics):
         return float(steering.magnetic_torque(self.magnet.moment, q[2] + math.radians(self.magnet.axis),
                                               self.actuation.value("field_strength", t),
                                               self.actuation.value("field_angle", t)))
+
+    def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
+        """bar2d's analytic Jacobian plus the magnet's term A^-1 e_theta1 d(m x b)/d theta_1."""
+        J = super().jacobian(t, y)
+        if self.magnet is None:
+            return J
+        system, _ = self._assemble(t, y)
+        angle = math.radians(self.magnet.axis)
+        d_torque = -self.magnet.moment * self.actuation.value("field_strength", t) * math.cos(
+            self.actuation.value("field_angle", t) - y[2] - angle)  # d/d theta_1 of m b sin(phi_b - theta_1 - axis)
+        unit = np.zeros(y.size)
+        unit[2] = d_torque / self.model.scales.torque
+        J[:, 2] += bar2d._solve_spd(system.matrix, unit)
+        return J
 
     def _assemble(self, t: float, q: np.ndarray):
         force = self.model.force(t, self.harmonic_scale)
