@@ -164,20 +164,6 @@ def _print_steer(result: dict) -> None:
               f"{result['periods_to_waypoints']}), largest cross-track error {result['max_cross_track_um']:.1f} um")
 
 
-def _register_steer(name: str) -> None:
-    entry = SOLVERS[name]
-
-    def command(
-        steer_file: Path = typer.Argument(..., help="Steering file (YAML).", show_default=False),
-        as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout, nothing else."),
-        force: bool = typer.Option(False, "--force", help="Recompute even if the run store has this run."),
-        runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
-    ) -> None:
-        raise typer.Exit(_run(name, steer_file, as_json, force, runs, {}))
-
-    app.command(name, help=entry.summary)(command)
-
-
 def _register_built(name: str) -> None:
     entry = SOLVERS[name]
 
@@ -227,9 +213,7 @@ def build_app() -> typer.Typer:
         for name, entry in SOLVERS.items():
             if name == "fitk":
                 _register_fitk(name)
-            elif name == "steer":
-                _register_steer(name)
-            elif entry.runner is not None:
+            elif name == "sweep":
                 _register_sweep(name)
             else:
                 (_register_built if entry.built else _register_pending)(name)

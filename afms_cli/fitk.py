@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import copy
 import hashlib
-import json
 import math
 import shutil
 import time
@@ -25,16 +24,8 @@ from pathlib import Path
 from typing import Any, Callable
 
 from afms_cli.errors import CaseError, SolverError
-from afms_cli.runs import RunResult, check_finite, draw_plots, quiet, summary_header
-from afms_cli.store import (
-    SUMMARY_FILE,
-    RunStore,
-    atomic_write_bytes,
-    atomic_write_text,
-    case_key,
-    run_metadata,
-    write_table,
-)
+from afms_cli.runs import RunResult, quiet, summary_header, table_column, write_run
+from afms_cli.store import RunStore, atomic_write_bytes, case_key
 
 #: The K-formula file a fit writes into its run folder.
 REGRESSION_FILE = "regression.yaml"
@@ -196,31 +187,15 @@ def _relative(name: str, folder: Path) -> Path:
 def _base(spec, folder: Path) -> tuple[dict, float]:
     """The base bar2d case, normalised, and the K it starts from."""
     from afms_cli.cases.bar2d import Bar2DCase
-    from afms_cli.cases.k_formula import resolve_k_formulas
-    from afms_cli.cases.load import EXPANSION_KEYS, _validate, read_yaml
+    from afms_cli.cases.load import _validate, read_one_case
 
-    if isinstance(spec.base, dict):
-        base_raw, base_folder = copy.deepcopy(spec.base), folder
-    else:
-        path = _relative(spec.base, folder)
-        try:
-            base_raw = read_yaml(path)
-        except CaseError as error:
-            raise CaseError([f"base: {problem}" for problem in error.problems]) from None
-        base_folder = path.parent
-    for key in EXPANSION_KEYS:
-        if key in base_raw:
-            raise CaseError(f"base.{key}: a fit's base is one bar2d case; the FSI rows are its variations")
-    base_raw.pop("title", None)
-    base_raw = resolve_k_formulas(base_raw, base_folder)
+    base_raw = read_one_case(spec.base, folder, "base", "a fit's base is one bar2d case; the FSI rows are its variations")
     try:
         base = _validate(base_raw, Bar2DCase, "")
     except CaseError as error:
         raise CaseError([f"base.{problem}" for problem in error.problems]) from None
     if base.drag.model != "crft":
         raise CaseError(f"base.drag.model: fitk fits the CRFT factor K; the base case uses {base.drag.model}")
-    if base.actuation.head_motion is not None and base.initial.angle != 0:
-        raise CaseError("base: a prescribed head_motion needs initial.angle 0")
     K = base.drag.K
     K_start = float(K) if isinstance(K, float) else (float(sum(K) / len(K)) if isinstance(K, list) else 1.0)
     normal = base.model_dump(mode="json", exclude_none=True)
@@ -229,8 +204,6 @@ def _base(spec, folder: Path) -> tuple[dict, float]:
             raise CaseError("fit.second_moment: the base flagellum is circular; the convention applies to "
                             "rectangular sections only")
         normal["flagellum"]["second_moment"] = spec.fit.second_moment
-        if isinstance(normal["drag"].get("K"), dict):  # a formula for the other convention no longer applies
-            normal["drag"]["K"] = K_start
     return normal, K_start
 
 
@@ -363,26 +336,17 @@ def run_fitk(source: str | Path | dict, *, runs_root: str | Path = "runs", force
         shutil.rmtree(partial, ignore_errors=True)
         raise
     outcome["result"]["timing"] = {"jobs": jobs, "fit_s": time.perf_counter() - started}
+    import yaml
+
     summary = {**summary_header("fitk", key, source), "warnings": outcome["warnings"],
                "tables": sorted(outcome["tables"]), "result": outcome["result"]}
-    check_finite(summary["result"], "fitk")
-    metadata = run_metadata("fitk", key, loaded.normalised())
-    from afms_cli.registry import SOLVERS
-
-    with store.staging("fitk", key) as staged:
-        import yaml
-
-        atomic_write_text(staged / "fit.yaml", yaml.safe_dump(loaded.normalised(), sort_keys=False))
-        for name, columns in outcome["tables"].items():
-            write_table(staged / f"{name}.parquet", columns, metadata)
-        if outcome["formulas"]:
-            formulas = {"afms": "k-formulas", "formulas": outcome["formulas"]}
-            atomic_write_text(staged / REGRESSION_FILE, yaml.safe_dump(formulas, sort_keys=False))
-        summary["plots"] = draw_plots(SOLVERS["fitk"], staged, summary, progress)
-        atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
-        final = store.commit(staged, "fitk", key, replace=force)
+    texts = {}
+    if outcome["formulas"]:
+        texts[REGRESSION_FILE] = yaml.safe_dump({"afms": "k-formulas", "formulas": outcome["formulas"]}, sort_keys=False)
+    result = write_run(store, "fitk", key, loaded.normalised(), outcome["tables"], summary, progress, force,
+                       case_file="fit.yaml", texts=texts)
     shutil.rmtree(partial, ignore_errors=True)
-    return RunResult("fitk", final, False, key, store.read_summary(final))
+    return result
 
 
 def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], partial: Path | None = None) -> dict:
@@ -541,10 +505,8 @@ def _fit_row(case, V_fsi: float, window, fit: dict, K_start: float, formula: dic
         answer["direct"] = {"K_bars": K_bars.tolist(), "V_um_s": V_direct * 1e6, "rel_error": V_direct / V_fsi - 1.0,
                             "V_rft_um_s": V_rft * 1e6, "rft_rel_error": V_rft / V_fsi - 1.0}
         low, high = formula["x_range"] or (-math.inf, math.inf)
-        alphas = K_bars * 0 + fitk.k_formulas.bar_slenderness(
-            fitk.bar2d.crft.bar_widths(case.flagellum.width, case.flagellum.taper, case.flagellum.taper_power,
-                                       case.numerics.bars), case.flagellum.length) / formula["scale"]
-        if formula["x"] == "alpha" and (alphas.min() < low or alphas.max() > high):
+        alphas = fitk.bar_alphas(case) / formula["scale"]
+        if alphas.min() < low or alphas.max() > high:
             answer["warnings"].append({"bound": "k_formula_range", "message": (
                 f"direct-K: bar slenderness {alphas.min():.4g}-{alphas.max():.4g} lies outside the formula's "
                 f"alpha range {low:.4g}-{high:.4g} (extrapolated)")})
@@ -657,7 +619,7 @@ def _tables(answers: list[dict], points: dict, regressions: list[dict]) -> dict:
                 row["rel_error_rft"] = answer["direct"]["rft_rel_error"]
             rows.append(row)
         keys = list(dict.fromkeys(key for row in rows for key in row))
-        tables["fits"] = {key: _column([row.get(key) for row in rows]) for key in keys}
+        tables["fits"] = {key: table_column([row.get(key) for row in rows]) for key in keys}
         evaluations: dict[str, list] = {"case": [], "K": [], "V_model_um_s": [], "V_fsi_um_s": [], "rel_error": [],
                                         "y0a_um": [], "F_a_N": [], "integrations": [], "stage": []}
         for answer in answers:
@@ -671,7 +633,7 @@ def _tables(answers: list[dict], points: dict, regressions: list[dict]) -> dict:
                 evaluations["F_a_N"].append(e["F_a"])
                 evaluations["integrations"].append(e["integrations"])
                 evaluations["stage"].append(e["stage"])
-        tables["evaluations"] = {key: _column(values) for key, values in evaluations.items()}
+        tables["evaluations"] = {key: table_column(values) for key, values in evaluations.items()}
         bars: dict[str, list] = {"case": [], "bar": [], "K_direct": [], "K_effective": []}
         for answer in answers:
             if "direct" in answer:
@@ -681,7 +643,7 @@ def _tables(answers: list[dict], points: dict, regressions: list[dict]) -> dict:
                     bars["K_direct"].append(K)
                     bars["K_effective"].append(answer["K"])
         if bars["bar"]:
-            tables["bars"] = {key: _column(values) for key, values in bars.items()}
+            tables["bars"] = {key: table_column(values) for key, values in bars.items()}
         trajectories = [answer for answer in answers if "trajectory" in answer]
         if trajectories:
             columns: dict[str, list] = {"case": []}
@@ -690,9 +652,9 @@ def _tables(answers: list[dict], points: dict, regressions: list[dict]) -> dict:
                 columns["case"].extend([answer["case"]] * len(table["t_s"]))
                 for key, values in table.items():
                     columns.setdefault(key, []).extend(np.asarray(values).tolist())
-            tables["trajectories"] = {key: _column(values) for key, values in columns.items()}
+            tables["trajectories"] = {key: table_column(values) for key, values in columns.items()}
     if regressions:
-        tables["regression_points"] = {key: _column(values) for key, values in points.items()}
+        tables["regression_points"] = {key: table_column(values) for key, values in points.items()}
         coefficients: dict[str, list] = {"name": [], "x": [], "form": [], "scale": [], "coefficient": [], "value": [],
                                          "uncertainty": [], "r_squared": [], "points": []}
         for entry in regressions:
@@ -702,7 +664,7 @@ def _tables(answers: list[dict], points: dict, regressions: list[dict]) -> dict:
                        "r_squared": entry["r_squared"], "points": entry["points"]}
                 for key, item in row.items():
                     coefficients[key].append(item)
-        tables["regression"] = {key: _column(values) for key, values in coefficients.items()}
+        tables["regression"] = {key: table_column(values) for key, values in coefficients.items()}
         from afms_cli.physics.k_formulas import evaluate_form
 
         curves: dict[str, list] = {"name": [], "x": [], "K": []}
@@ -711,18 +673,5 @@ def _tables(answers: list[dict], points: dict, regressions: list[dict]) -> dict:
             curves["name"].extend([entry["name"]] * x.size)
             curves["x"].extend(x.tolist())
             curves["K"].extend(evaluate_form(entry["form"], x, *entry["coefficients"].values()).tolist())
-        tables["regression_curves"] = {key: _column(values) for key, values in curves.items()}
+        tables["regression_curves"] = {key: table_column(values) for key, values in curves.items()}
     return tables
-
-
-def _column(values: list):
-    """A numeric list as an array (None -> NaN is refused: None stays a null in a list column)."""
-    import numpy as np
-
-    numeric = all(isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) for v in values)
-    if numeric:
-        array = np.asarray(values, float if any(isinstance(v, (float, np.floating)) for v in values) else int)
-        if array.dtype.kind == "f" and not np.all(np.isfinite(array)):
-            raise SolverError("fitk: a result column holds NaN or infinity; nothing was written")
-        return array
-    return values

@@ -143,15 +143,36 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         "tables": sorted(tables),
         "result": result,
     }
+    return write_run(store, command, key, normalised, tables, summary, progress, force)
+
+
+def write_run(store: RunStore, command: str, key: str, normalised: dict, tables: dict, summary: dict,
+              progress: Callable[[str], None], force: bool, case_file: str = "case.yaml",
+              texts: dict[str, str] | None = None) -> RunResult:
+    """Write a finished run as one folder, atomically: the normalised input, the tables, extra text files,
+    the plots and summary.json (checked finite first). Every command that stores a run uses this.
+
+    Parameters
+    ----------
+    normalised : dict
+        The normalised input (written as `case_file`, and embedded in every table's metadata).
+    tables : dict of name -> columns
+    summary : dict
+        summary.json without 'plots' (added here).
+    texts : dict of file name -> text, optional
+        Further files of the run (fitk's regression.yaml).
+    """
+    import yaml
+
     check_finite(summary["result"], command)
     metadata = run_metadata(command, key, normalised)
     with store.staging(command, key) as staged:
-        import yaml
-
-        atomic_write_text(staged / "case.yaml", yaml.safe_dump(normalised, sort_keys=False, allow_unicode=True))
+        atomic_write_text(staged / case_file, yaml.safe_dump(normalised, sort_keys=False, allow_unicode=True))
         for name, columns in tables.items():
             write_table(staged / f"{name}.parquet", columns, metadata)
-        summary["plots"] = draw_plots(entry, staged, summary, progress)
+        for name, text in (texts or {}).items():
+            atomic_write_text(staged / name, text)
+        summary["plots"] = draw_plots(SOLVERS[command], staged, summary, progress)
         atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
         final = store.commit(staged, command, key, replace=force)
     return RunResult(command, final, False, key, store.read_summary(final))
@@ -215,7 +236,7 @@ def _assemble_tables(loaded, results, best_point_tables=(), best=None) -> dict[s
                 columns.setdefault("scan_value", []).extend([point.scan_value] * length)
             for column, values in table.items():
                 columns.setdefault(column, []).extend(list(values))
-        tables[name] = {column: _column(values) for column, values in columns.items()}
+        tables[name] = {column: table_column(values) for column, values in columns.items()}
     if len(loaded.points) > 1:
         rows = [_scalar_items(result.summary) for result in results]
         keys = []
@@ -228,11 +249,11 @@ def _assemble_tables(loaded, results, best_point_tables=(), best=None) -> dict[s
             points["scan_value"] = [point.scan_value for point in loaded.points]
         for key in keys:
             points[key] = [row.get(key) for row in rows]
-        tables["points"] = {column: _column(values) for column, values in points.items()}
+        tables["points"] = {column: table_column(values) for column, values in points.items()}
     return tables
 
 
-def _column(values: list):
+def table_column(values: list):
     """A list as a numpy array when it is purely numeric and complete, else as a list (None -> null)."""
     import numpy as np
 

@@ -11,14 +11,13 @@ waypoints.parquet (navigation), summary.json and the plots.
 from __future__ import annotations
 
 import copy
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
 from afms_cli.errors import AfmsError, CaseError, SolverError
-from afms_cli.runs import RunResult, check_finite, draw_plots, quiet, summary_header
-from afms_cli.store import SUMMARY_FILE, RunStore, atomic_write_text, case_key, run_metadata, write_table
+from afms_cli.runs import RunResult, quiet, summary_header, write_run
+from afms_cli.store import RunStore, case_key
 
 #: Actuation keys of the swimmer case that the steering replaces.
 REPLACED = ("force_x", "force_y", "torque", "target_y0a", "head_motion")
@@ -36,8 +35,7 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
     from pydantic import ValidationError
 
     from afms_cli.cases.bar2d import Bar2DCase
-    from afms_cli.cases.k_formula import resolve_k_formulas
-    from afms_cli.cases.load import EXPANSION_KEYS, _validate, format_validation_error, read_yaml
+    from afms_cli.cases.load import _validate, format_validation_error, read_one_case, read_yaml
     from afms_cli.cases.steer import SteerFile
 
     origin = None if isinstance(source, dict) else str(source)
@@ -48,19 +46,7 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
             spec = SteerFile.model_validate(raw)
         except ValidationError as error:
             raise CaseError(format_validation_error(error, model_cls=SteerFile)) from None
-        if isinstance(spec.swimmer, dict):
-            swimmer_raw, swimmer_folder = copy.deepcopy(spec.swimmer), folder
-        else:
-            path = Path(spec.swimmer) if Path(spec.swimmer).is_absolute() else folder / spec.swimmer
-            try:
-                swimmer_raw = read_yaml(path)
-            except CaseError as error:
-                raise CaseError([f"swimmer: {problem}" for problem in error.problems]) from None
-            swimmer_folder = path.parent
-        for key in EXPANSION_KEYS:
-            if key in swimmer_raw:
-                raise CaseError(f"swimmer.{key}: the swimmer is one bar2d case")
-        swimmer_raw.pop("title", None)
+        swimmer_raw = read_one_case(spec.swimmer, folder, "swimmer", "the swimmer is one bar2d case")
         actuation = swimmer_raw.get("actuation")
         if not isinstance(actuation, dict) or "frequency" not in actuation:
             raise CaseError("swimmer.actuation.frequency: missing (the acoustic frequency)")
@@ -71,7 +57,6 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
             swimmer_raw["initial"] = copy.deepcopy(spec.initial)
         if spec.numerics:
             swimmer_raw["numerics"] = {**(swimmer_raw.get("numerics") or {}), **spec.numerics}
-        swimmer_raw = resolve_k_formulas(swimmer_raw, swimmer_folder)
         try:
             swimmer = _validate(swimmer_raw, Bar2DCase, "")
         except CaseError as error:
@@ -100,7 +85,6 @@ def run_steer(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
     SolverError
         A failed integration, naming the swimmer's parameters (nothing is written).
     """
-    from afms_cli.registry import SOLVERS
     from afms_cli.solvers.steer import solve
 
     progress = progress or quiet
@@ -118,16 +102,5 @@ def run_steer(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
         raise SolverError(f"afms steer failed: {type(error).__name__}: {error}") from error
     summary = {**summary_header("steer", key, source), "warnings": [dict(w.as_dict(), points=1) for w in result.warnings],
                "tables": sorted(result.tables), "result": result.summary}
-    check_finite(summary["result"], "steer")
     normalised = {"title": loaded.spec.title, **loaded.identity}
-    metadata = run_metadata("steer", key, normalised)
-    with store.staging("steer", key) as staged:
-        import yaml
-
-        atomic_write_text(staged / "steer.yaml", yaml.safe_dump(normalised, sort_keys=False))
-        for name, columns in result.tables.items():
-            write_table(staged / f"{name}.parquet", columns, metadata)
-        summary["plots"] = draw_plots(SOLVERS["steer"], staged, summary, progress)
-        atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
-        final = store.commit(staged, "steer", key, replace=force)
-    return RunResult("steer", final, False, key, store.read_summary(final))
+    return write_run(store, "steer", key, normalised, result.tables, summary, progress, force, case_file="steer.yaml")

@@ -3,7 +3,6 @@ imports point downward (physics never reaches up to the store, pandas or matplot
 
 import ast
 import re
-from pathlib import Path
 
 import pytest
 

@@ -226,6 +226,43 @@ def _pair_misspellings(by_location: dict[str, list[str]]) -> None:
             missing.discard(candidates[match[0]])
 
 
+def read_one_case(reference: str | dict, folder: Path, where: str, expansion_hint: str) -> dict:
+    """The mapping of one case another file names (a sweep's base, a fit's base, a steering file's swimmer).
+
+    Parameters
+    ----------
+    reference : str or dict
+        A case file's path (relative to `folder`) or an inline mapping.
+    folder : Path
+        Folder of the file that holds the reference.
+    where : str
+        The reference's key, for messages ('base', 'swimmer').
+    expansion_hint : str
+        What to say when the case has a scan or series (it must be one case).
+
+    Returns
+    -------
+    dict
+        A copy, without its title, with `drag.K: {from: ...}` replaced by the formula (cases.k_formula).
+    """
+    from afms_cli.cases.k_formula import resolve_k_formulas
+
+    if isinstance(reference, dict):
+        raw, own_folder = copy.deepcopy(reference), folder
+    else:
+        path = Path(reference) if Path(reference).is_absolute() else folder / reference
+        try:
+            raw = read_yaml(path)
+        except CaseError as error:
+            raise CaseError([f"{where}: {problem}" for problem in error.problems]) from None
+        own_folder = path.parent
+    for key in EXPANSION_KEYS:
+        if key in raw:
+            raise CaseError(f"{where}.{key}: {expansion_hint}")
+    raw.pop("title", None)
+    return resolve_k_formulas(raw, own_folder)
+
+
 def _set_path(mapping: dict, path: str, value: Any) -> None:
     keys = path.split(".")
     node = mapping

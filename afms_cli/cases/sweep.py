@@ -36,15 +36,14 @@ from typing import Any, Literal
 from pydantic import AliasChoices, Field, ValidationError, model_validator
 
 from afms_cli.cases.load import (
-    EXPANSION_KEYS,
     _check_path,
     _json_at,
     _scan_readback,
     _set_path,
     format_validation_error,
+    read_one_case,
     read_yaml,
 )
-from afms_cli.cases.k_formula import resolve_k_formulas
 from afms_cli.cases.models import Section
 from afms_cli.errors import CaseError
 
@@ -345,12 +344,8 @@ def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for, result
     except ValidationError as error:
         raise CaseError(format_validation_error(error, model_cls=SweepFile)) from None
     model_cls = model_for(sweep_file.command)
-    base_raw = resolve_k_formulas(_base_mapping(sweep_file.base, folder), _base_folder(sweep_file.base, folder))
-    for key in EXPANSION_KEYS:
-        if key in base_raw:
-            raise CaseError(f"base.{key}: a sweep's base case is one case; sweep with 'axes' instead of '{key}'")
+    base_raw = read_one_case(sweep_file.base, folder, "base", "a sweep's base case is one case; sweep with 'axes' instead")
     base_raw = {key: value for key, value in base_raw.items() if key not in ignored_sections_for(sweep_file.command)}
-    base_raw.pop("title", None)
     base = _validate(model_cls, base_raw, "base")
     base_normal = base.model_dump(mode="json", exclude_none=True)
 
@@ -401,26 +396,6 @@ def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for, result
     return Sweep(command=sweep_file.command, title=sweep_file.title, base_raw=base_normal, base=base, axes=axes,
                  combine=sweep_file.combine, optimisation=sweep_file.optimise, parameters=parameters,
                  chunk_points=sweep_file.chunk_points, reports=reports, route=sweep_file.route)
-
-
-def _base_folder(base: str | dict, folder: Path) -> Path:
-    """The folder a base case's own references (K formulas) are relative to."""
-    if isinstance(base, dict):
-        return folder
-    path = Path(base)
-    return (path if path.is_absolute() else folder / path).parent
-
-
-def _base_mapping(base: str | dict, folder: Path) -> dict:
-    if isinstance(base, dict):
-        return dict(base)
-    path = Path(base)
-    if not path.is_absolute():
-        path = folder / path
-    try:
-        return read_yaml(path)
-    except CaseError as error:
-        raise CaseError([f"base: {problem}" for problem in error.problems]) from None
 
 
 def _validate(model_cls, raw: dict, where: str):

@@ -213,6 +213,7 @@ def fit_K(curve: VelocityOfK, V_target: float, K_start: float, v_rtol: float, ma
         V = curve(K)
         return FitOutcome(float(K), V, V / V_target - 1.0, used(), found, converged, message)
 
+    low = high = None
     try:
         if bracket is not None:
             low, high = bracket
@@ -227,13 +228,13 @@ def fit_K(curve: VelocityOfK, V_target: float, K_start: float, v_rtol: float, ma
                                   f"V_FSI = {V_target * 1e6:.6g} um/s ({_tried(curve, first, V_target)})")
         # K to v_rtol / 10 (V moves by about as much as K, in relative terms, near the root)
         K = brentq(g, low, high, xtol=v_rtol / 10, rtol=max(v_rtol / 10, 4 * np.finfo(float).eps), maxiter=max_solves)
-        reached = outcome(K, (low, high), False, "")
-        return FitOutcome(reached.K, reached.V, reached.rel_error, reached.solves, reached.bracket, False,
-                          f"K converged (to {v_rtol / 10:g}) with |V_CRFT / V_FSI - 1| = {abs(reached.rel_error):.2g} "
-                          f"above v_rtol {v_rtol:g}: V_CRFT(K) is only as smooth as the integration "
-                          "(numerics.rtol); loosen v_rtol or tighten numerics.rtol")
+        V = curve(K)
+        return outcome(K, (low, high), False,
+                       f"K converged (to {v_rtol / 10:g}) with |V_CRFT / V_FSI - 1| = {abs(V / V_target - 1):.2g} "
+                       f"above v_rtol {v_rtol:g}: V_CRFT(K) is only as smooth as the integration "
+                       "(numerics.rtol); loosen v_rtol or tighten numerics.rtol")
     except _Reached as reached:
-        found = (low, high) if "high" in locals() and "low" in locals() else None
+        found = (low, high) if high is not None else None
         return outcome(reached.K, found, True, f"|V_CRFT / V_FSI - 1| < {v_rtol:g}")
 
 
@@ -302,9 +303,14 @@ def direct_K(case: Bar2DCase, formula: KFormula) -> np.ndarray:
     raw = case.model_dump(mode="json", exclude_none=True)
     raw["drag"]["K"] = formula.model_dump(mode="json", exclude_none=True)
     model_case = Bar2DCase.model_validate(raw)  # re-validated: a formula of the other convention is refused
-    widths = bar2d.crft.bar_widths(case.flagellum.width, case.flagellum.taper, case.flagellum.taper_power,
-                                   case.numerics.bars)
-    return np.broadcast_to(bar2d.formula_K(model_case, formula, widths), (case.numerics.bars,)).copy()
+    return bar2d.build_model(model_case).K
+
+
+def bar_alphas(case: Bar2DCase) -> np.ndarray:
+    """alpha_i = W_yi / L of each bar (Eq 4.39 widths), shape (N,)."""
+    fl = case.flagellum
+    return k_formulas.bar_slenderness(bar2d.crft.bar_widths(fl.width, fl.taper, fl.taper_power, case.numerics.bars),
+                                      fl.length)
 
 
 def regressor(case: Bar2DCase, x: str, scale: float) -> float:
