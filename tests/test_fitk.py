@@ -18,18 +18,12 @@ from afms_cli.errors import CaseError, SolverError
 from afms_cli.physics import k_formulas
 from afms_cli.solvers import fitk
 from tests.conftest import CONFIGS
+from tests.test_bar2d import UNIFORM_HEADLESS
 
 #: A cheap uniform headless swimmer (Sec 4.2's, coarse): ~0.03 s per bar2d integration.
-CHEAP = {
-    "fluid": {"viscosity": "0.1 Pa*s"},
-    "head": {"shape": "none"},
-    "flagellum": {"length": "200 um", "section": "rectangular", "width": "12 um", "depth": "40 um",
-                  "second_moment": "out_of_plane"},
-    "material": {"youngs_modulus": "10 MPa", "viscosity": "10 Pa*s"},
-    "drag": {"model": "crft", "K": 2.5},
-    "actuation": {"frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN", "phase": "0 deg"}},
-    "numerics": {"bars": 8, "periods": 6, "velocity_periods": 2},
-}
+CHEAP = {**copy.deepcopy(UNIFORM_HEADLESS), "drag": {"model": "crft", "K": 2.5},
+         "actuation": {"frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN", "phase": "0 deg"}},
+         "numerics": {"bars": 8, "periods": 6, "velocity_periods": 2}}
 #: The K the synthetic "FSI" data are made with.
 K_TRUE = 2.5
 COLUMNS = {"L_um": "flagellum.length", "f_Hz": "actuation.frequency", "Fa_uN": "actuation.force_y.amplitude"}
