@@ -35,12 +35,16 @@ UNIT_SUFFIXES = {
     "N": "N", "mN": "mN", "uN": "uN", "nN": "nN",
     "N_m": "N*m", "uN_m": "uN*m", "nN_m": "nN*m",
     "kg_m3": "kg/m^3", "deg": "deg", "rad": "rad",
+    "V": "V", "mV": "mV", "kV": "kV", "C": "degC",
 }
 #: Columns of a table that are not case parameters (the velocity in any speed suffix: V_ave_mm_s).
 LABEL_COLUMN, VELOCITY_COLUMN, TRAJECTORY_COLUMN = "case", "V_ave_um_s", "trajectory"
 VELOCITY_SYMBOL = "V_ave"
-DIMENSION_NAMES = {"[time]": "time", "[length]": "length", "[length] / [time]": "speed"}
-EXAMPLE_SUFFIX = {"[time]": "s", "[length]": "um", "[length] / [time]": "um_s"}
+DIMENSION_NAMES = {"[time]": "time", "[length]": "length", "[length] / [time]": "speed",
+                   "[temperature]": "temperature", "1 / [time]": "frequency", "[mass] / [length] / [time] ** 2": "pressure",
+                   "[mass] * [length] ** 2 / [time] ** 3 / [current]": "voltage"}
+EXAMPLE_SUFFIX = {"[time]": "s", "[length]": "um", "[length] / [time]": "um_s", "[temperature]": "C", "1 / [time]": "Hz",
+                  "[mass] / [length] / [time] ** 2": "Pa", "[mass] * [length] ** 2 / [time] ** 3 / [current]": "V"}
 #: The columns of a time series (symbol and the dimension its unit must have).
 SERIES_COLUMNS = (("t", "[time]"), ("x", "[length]"), ("y", "[length]"))
 
@@ -65,11 +69,11 @@ def column_unit(name: str) -> tuple[str, str | None]:
     return name, None
 
 
-def _column_unit(path: Path, column: str) -> tuple[str, str | None]:
+def checked_column_unit(path: Path, column: str) -> tuple[str, str | None]:
     try:
         return column_unit(column)
     except ValueError as error:
-        raise _problem(path, None, column, str(error)) from None
+        raise csv_problem(path, None, column, str(error)) from None
 
 
 @dataclass(frozen=True)
@@ -104,57 +108,57 @@ class FsiTable:
     columns: dict = field(default_factory=dict)
 
 
-def _problem(path: Path, row: int | None, column: str | None, message: str) -> CaseError:
+def csv_problem(path: Path, row: int | None, column: str | None, message: str) -> CaseError:
     where = ", ".join(part for part in (f"row {row}" if row is not None else "",
                                         f"column {column}" if column else "") if part)
     return CaseError(f"{where}: {message}" if where else message, source=str(path))
 
 
-def _read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
+def read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
     if path.exists() and not path.is_file():
-        raise _problem(path, None, None, "is not a file")
+        raise csv_problem(path, None, None, "is not a file")
     try:
         with open(path, newline="", encoding="utf-8-sig") as handle:  # a byte-order mark is dropped
             lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
     except OSError as error:
-        raise _problem(path, None, None, f"cannot read the file ({error.strerror})") from None
+        raise csv_problem(path, None, None, f"cannot read the file ({error.strerror})") from None
     except UnicodeDecodeError as error:
-        raise _problem(path, None, None, f"is not UTF-8 text (byte {error.start}): save the CSV as UTF-8") from None
+        raise csv_problem(path, None, None, f"is not UTF-8 text (byte {error.start}): save the CSV as UTF-8") from None
     rows = list(csv.reader(lines, skipinitialspace=True))
     if not rows:
-        raise _problem(path, None, None, "the file is empty (it needs a header line)")
+        raise csv_problem(path, None, None, "the file is empty (it needs a header line)")
     header = [name.strip() for name in rows[0]]
     if len(header) == 1 and (";" in header[0] or "\t" in header[0]):
-        raise _problem(path, None, None, "the header has one column: cells must be separated by commas")
+        raise csv_problem(path, None, None, "the header has one column: cells must be separated by commas")
     for index, name in enumerate(header, start=1):
         if not name:
-            raise _problem(path, None, None, f"header cell {index} is empty (a trailing comma?)")
+            raise csv_problem(path, None, None, f"header cell {index} is empty (a trailing comma?)")
     duplicates = sorted({name for name in header if header.count(name) > 1})
     if duplicates:
-        raise _problem(path, None, duplicates[0], "appears twice in the header")
+        raise csv_problem(path, None, duplicates[0], "appears twice in the header")
     body = []
     for number, cells in enumerate(rows[1:], start=1):
         if len(cells) != len(header):
-            raise _problem(path, number, None, f"has {len(cells)} cells, the header {len(header)}")
+            raise csv_problem(path, number, None, f"has {len(cells)} cells, the header {len(header)}")
         body.append([cell.strip() for cell in cells])
     if not body:
-        raise _problem(path, None, None, "has a header but no rows")
+        raise csv_problem(path, None, None, "has a header but no rows")
     return header, body
 
 
-def _number(path: Path, row: int, column: str, text: str) -> float:
+def read_number(path: Path, row: int, column: str, text: str) -> float:
     try:
         if "_" in text:
             raise ValueError
         value = float(text)
     except ValueError:
-        raise _problem(path, row, column, f"{text!r} is not a number") from None
+        raise csv_problem(path, row, column, f"{text!r} is not a number") from None
     if not math.isfinite(value):
-        raise _problem(path, row, column, f"{text!r}: NaN or infinite values cannot be fitted")
+        raise csv_problem(path, row, column, f"{text!r}: NaN or infinite values cannot be fitted")
     return value
 
 
-def _numeric(text: str) -> bool:
+def is_numeric(text: str) -> bool:
     try:
         if "_" in text:
             return False
@@ -164,19 +168,19 @@ def _numeric(text: str) -> bool:
     return True
 
 
-def _unit_of(path: Path, column: str, dimension: str | None) -> str | None:
+def unit_of_column(path: Path, column: str, dimension: str | None) -> str | None:
     """The column's unit, checked against a dimension when one is needed."""
     from afms_cli.units import unit_registry
 
-    symbol, unit = _column_unit(path, column)
+    symbol, unit = checked_column_unit(path, column)
     if dimension is None:
         return unit
     if unit is None:
-        raise _problem(path, None, column, f"no unit in the column name (write e.g. {symbol}_{EXAMPLE_SUFFIX[dimension]}; "
+        raise csv_problem(path, None, column, f"no unit in the column name (write e.g. {symbol}_{EXAMPLE_SUFFIX[dimension]}; "
                        f"known suffixes: {', '.join(UNIT_SUFFIXES)})")
     registry = unit_registry()
     if str(registry.Quantity(1.0, unit).dimensionality) != dimension:
-        raise _problem(path, None, column, f"its unit {unit} is not a {DIMENSION_NAMES[dimension]}")
+        raise csv_problem(path, None, column, f"its unit {unit} is not a {DIMENSION_NAMES[dimension]}")
     return unit
 
 
@@ -197,70 +201,70 @@ def read_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> F
         A missing or unknown column, a unit that cannot be read, a cell that is not a finite number, a
         trajectory file that does not exist, a case label used twice.
     """
-    header, body = _read_rows(path)
+    header, body = read_rows(path)
     if LABEL_COLUMN not in header:
-        raise _problem(path, None, LABEL_COLUMN, "missing (each row needs a case label)")
+        raise csv_problem(path, None, LABEL_COLUMN, "missing (each row needs a case label)")
     both = sorted(set(columns) & set(ignore))
     if both:
-        raise _problem(path, None, both[0], "is both mapped (fsi.columns) and ignored (fsi.ignore_columns)")
+        raise csv_problem(path, None, both[0], "is both mapped (fsi.columns) and ignored (fsi.ignore_columns)")
     velocities = [name for name in header if name not in columns and name not in ignore
-                  and (name == VELOCITY_SYMBOL or _column_unit(path, name)[0] == VELOCITY_SYMBOL)]
+                  and (name == VELOCITY_SYMBOL or checked_column_unit(path, name)[0] == VELOCITY_SYMBOL)]
     if len(velocities) > 1:
-        raise _problem(path, None, velocities[1], f"a second velocity column beside {velocities[0]}: keep one, or "
+        raise csv_problem(path, None, velocities[1], f"a second velocity column beside {velocities[0]}: keep one, or "
                        "list the other in fsi.ignore_columns")
     velocity_column = velocities[0] if velocities else VELOCITY_COLUMN
     has_velocity, has_trajectory = velocity_column in header, TRAJECTORY_COLUMN in header
     if not (has_velocity or has_trajectory):
-        raise _problem(path, None, VELOCITY_COLUMN, f"missing (give the measured {VELOCITY_COLUMN} or a "
+        raise csv_problem(path, None, VELOCITY_COLUMN, f"missing (give the measured {VELOCITY_COLUMN} or a "
                        f"{TRAJECTORY_COLUMN} column naming time-series files)")
     for column in columns:
         if column not in header:
-            raise _problem(path, None, column, f"missing (the fit file maps it to {columns[column]})")
+            raise csv_problem(path, None, column, f"missing (the fit file maps it to {columns[column]})")
     known = {LABEL_COLUMN, velocity_column, TRAJECTORY_COLUMN, *columns, *ignore}
     for column in header:
         if column not in known:
-            raise _problem(path, None, column, "not mapped to a case parameter: add it to fsi.columns "
+            raise csv_problem(path, None, column, "not mapped to a case parameter: add it to fsi.columns "
                            "(column: case.path) or to fsi.ignore_columns")
-    units = {column: _unit_of(path, column, None) for column in columns}
+    units = {column: unit_of_column(path, column, None) for column in columns}
     if has_velocity:
-        _unit_of(path, velocity_column, "[length] / [time]")
+        unit_of_column(path, velocity_column, "[length] / [time]")
     rows, labels = [], set()
     for number, cells in enumerate(body, start=1):
         cell = dict(zip(header, cells))
         label = cell[LABEL_COLUMN]
         if not label:
-            raise _problem(path, number, LABEL_COLUMN, "empty case label")
+            raise csv_problem(path, number, LABEL_COLUMN, "empty case label")
         if label in labels:
-            raise _problem(path, number, LABEL_COLUMN, f"case {label!r} appears twice")
+            raise csv_problem(path, number, LABEL_COLUMN, f"case {label!r} appears twice")
         labels.add(label)
         parameters = {}
         for column in columns:
-            if units[column] is None and not _numeric(cell[column]):  # a name (head: cylinder), checked by the case
+            if units[column] is None and not is_numeric(cell[column]):  # a name (head: cylinder), checked by the case
                 if not cell[column]:
-                    raise _problem(path, number, column, "empty cell")
+                    raise csv_problem(path, number, column, "empty cell")
                 parameters[column] = cell[column]
                 continue
-            value = _number(path, number, column, cell[column])
+            value = read_number(path, number, column, cell[column])
             parameters[column] = f"{value!r} {units[column]}" if units[column] else f"{value!r}"
         V_ave, trajectory = None, None
         if has_velocity and cell[velocity_column]:
-            V_ave = _number(path, number, velocity_column, cell[velocity_column]) * _to_si(velocity_column)
+            V_ave = read_number(path, number, velocity_column, cell[velocity_column]) * si_factor(velocity_column)
             if not V_ave > 0:
-                raise _problem(path, number, velocity_column, "must be > 0 (K is fitted to a speed)")
+                raise csv_problem(path, number, velocity_column, "must be > 0 (K is fitted to a speed)")
         if has_trajectory and cell[TRAJECTORY_COLUMN]:
             trajectory = Path(cell[TRAJECTORY_COLUMN])
             trajectory = trajectory if trajectory.is_absolute() else path.parent / trajectory
             if not trajectory.is_file():
                 problem = "is not a file" if trajectory.exists() else "no such file"
-                raise _problem(path, number, TRAJECTORY_COLUMN, f"{problem}: {trajectory}")
+                raise csv_problem(path, number, TRAJECTORY_COLUMN, f"{problem}: {trajectory}")
         if (V_ave is None) == (trajectory is None):
-            raise _problem(path, number, velocity_column, f"give exactly one of {velocity_column} and "
+            raise csv_problem(path, number, velocity_column, f"give exactly one of {velocity_column} and "
                            f"{TRAJECTORY_COLUMN} in each row")
         rows.append(FsiRow(label, number, parameters, V_ave, trajectory))
     return FsiTable(path, rows, dict(columns))
 
 
-def _to_si(column: str) -> float:
+def si_factor(column: str) -> float:
     from afms_cli.units import unit_registry
 
     _, unit = column_unit(column)
@@ -285,34 +289,34 @@ def read_trajectory(path: Path) -> Trajectory:
         A missing column, a unit of the wrong dimension, a cell that is not a finite number, times that
         do not increase, a series that does not start at t = 0 or has fewer than 2 rows.
     """
-    header, body = _read_rows(path)
+    header, body = read_rows(path)
     symbols: dict[str, str] = {}
     for name in header:
-        symbol = _column_unit(path, name)[0]
+        symbol = checked_column_unit(path, name)[0]
         if symbol in symbols and symbol in dict(SERIES_COLUMNS):
-            raise _problem(path, None, name, f"a second '{symbol}' column beside {symbols[symbol]}")
+            raise csv_problem(path, None, name, f"a second '{symbol}' column beside {symbols[symbol]}")
         symbols[symbol] = name
     chosen, scales = [], []
     for symbol, dimension in SERIES_COLUMNS:
         if symbol not in symbols:
-            raise _problem(path, None, f"{symbol}_{'s' if symbol == 't' else 'um'}", "missing (a time series has "
+            raise csv_problem(path, None, f"{symbol}_{'s' if symbol == 't' else 'um'}", "missing (a time series has "
                            "columns t_s, x_um, y_um)")
         column = symbols[symbol]
-        _unit_of(path, column, dimension)
+        unit_of_column(path, column, dimension)
         chosen.append(header.index(column))
-        scales.append(_to_si(column))
+        scales.append(si_factor(column))
     data = np.empty((len(body), 3))
     for number, cells in enumerate(body, start=1):
         for k, index in enumerate(chosen):
-            data[number - 1, k] = _number(path, number, header[index], cells[index]) * scales[k]
+            data[number - 1, k] = read_number(path, number, header[index], cells[index]) * scales[k]
     if data.shape[0] < 2:
-        raise _problem(path, None, None, "needs at least two rows")
+        raise csv_problem(path, None, None, "needs at least two rows")
     steps = np.diff(data[:, 0])
     if np.any(steps <= 0):
         bad = int(np.argmax(steps <= 0)) + 2
-        raise _problem(path, bad, header[chosen[0]], "times must increase from row to row")
+        raise csv_problem(path, bad, header[chosen[0]], "times must increase from row to row")
     if abs(data[0, 0]) > 1e-9 * max(abs(data[-1, 0]), 1e-300):
-        raise _problem(path, 1, header[chosen[0]], "the series must start at t = 0 (the swimmer at rest)")
+        raise csv_problem(path, 1, header[chosen[0]], "the series must start at t = 0 (the swimmer at rest)")
     return Trajectory(path, data[:, 0], data[:, 1:])
 
 
@@ -325,11 +329,11 @@ def read_k_points(path: Path) -> tuple[list[str], dict[str, np.ndarray], list[st
     columns : dict of column -> ndarray (numeric columns)
     sets : list of str, one per row ('' without a set column)
     """
-    header, body = _read_rows(path)
+    header, body = read_rows(path)
     if "K" not in header:
-        raise _problem(path, None, "K", "missing (a K-points table has a K column and a regressor column)")
+        raise csv_problem(path, None, "K", "missing (a K-points table has a K column and a regressor column)")
     numeric = [name for name in header if name != "set"]
-    columns = {name: np.array([_number(path, number, name, cells[header.index(name)])
+    columns = {name: np.array([read_number(path, number, name, cells[header.index(name)])
                                for number, cells in enumerate(body, start=1)]) for name in numeric}
     sets = [cells[header.index("set")] for cells in body] if "set" in header else [""] * len(body)
     return header, columns, sets

@@ -54,7 +54,9 @@ LAYERS = {
     "afms_cli/solvers": ({"afms_cli.physics", "afms_cli.solvers", "afms_cli.cases", "afms_cli.errors"},
                          {"pandas", "matplotlib", "pyarrow", "typer"}),
     "afms_cli/plots": ({"afms_cli.plots", "afms_cli.store"}, {"scipy", "typer"}),
-    "afms_cli/cases": ({"afms_cli.cases", "afms_cli.units", "afms_cli.errors"}, {"pandas", "matplotlib", "scipy"}),
+    # cases may call physics kernels (a master curve's E at a case's frequency, Sec 5.2), never solvers
+    "afms_cli/cases": ({"afms_cli.cases", "afms_cli.units", "afms_cli.errors", "afms_cli.physics"},
+                       {"pandas", "matplotlib", "scipy"}),
 }
 
 

@@ -14,6 +14,7 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import Discriminator, Field, Tag, model_validator
 
 from afms_cli.cases.k_formula import KFormula
+from afms_cli.cases.materials import MasterSource, with_master_values
 from afms_cli.cases.models import PrescribedHeadMotion, Section
 from afms_cli.cases.quantities import (
     Density,
@@ -90,11 +91,25 @@ class Bar2DFlagellum(Section):
         return self
 
 
-class Bar2DMaterial(Section):
-    """Kelvin-Voigt material of the joints (Eq 4.35): modulus E and viscosity eta."""
+class Bar2DMaterial(MasterSource):
+    """Kelvin-Voigt material of the joints (Eq 4.35): modulus E and viscosity eta.
 
-    youngs_modulus: Modulus = Field(title="storage modulus E")
-    viscosity: ViscosityOrZero = Field(title="material viscosity eta (Kelvin-Voigt)")
+    With `master` (a DMA master curve, cases.materials), E and eta = gamma E / (2 pi f) (Eq 5.1) come from
+    the curve at `at`, filled in by the case's validator.
+    """
+
+    youngs_modulus: Modulus | None = Field(None, title="storage modulus E")
+    viscosity: ViscosityOrZero | None = Field(None, title="material viscosity eta (Kelvin-Voigt)")
+
+    @model_validator(mode="after")
+    def _given_or_from_master(self):
+        if self.master is None:
+            if self.at is not None:
+                raise ValueError("'at' places the case on a master curve: give material.from (a master-curve file)")
+            missing = [name for name in ("youngs_modulus", "viscosity") if getattr(self, name) is None]
+            if missing:
+                raise ValueError(f"{', '.join(missing)}: missing (required), or give material.from (a master-curve file)")
+        return self
 
 
 class Bar2DDrag(Section):
@@ -299,6 +314,9 @@ class Bar2DCase(Section):
 
     @model_validator(mode="after")
     def _across_sections(self):
+        if self.material.master is not None:  # Sec 5.2: E and eta from the master curve at the frequency
+            material = with_master_values(self.material, self.actuation.frequency, ("youngs_modulus", "viscosity"))
+            object.__setattr__(self, "material", material)  # the validated case carries the derived values
         bars, flagellum = self.numerics.bars, self.flagellum
         last_X = (bars - 1) / bars  # Eq 4.39 at the last bar's root
         tip_factor = 1.0 - flagellum.taper * last_X**flagellum.taper_power

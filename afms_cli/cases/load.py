@@ -243,10 +243,8 @@ def read_one_case(reference: str | dict, folder: Path, where: str, expansion_hin
     Returns
     -------
     dict
-        A copy, without its title, with `drag.K: {from: ...}` replaced by the formula (cases.k_formula).
+        A copy, without its title, with its references resolved (`resolve_references`).
     """
-    from afms_cli.cases.k_formula import resolve_k_formulas
-
     if isinstance(reference, dict):
         raw, own_folder = copy.deepcopy(reference), folder
     else:
@@ -260,7 +258,17 @@ def read_one_case(reference: str | dict, folder: Path, where: str, expansion_hin
         if key in raw:
             raise CaseError(f"{where}.{key}: {expansion_hint}")
     raw.pop("title", None)
-    return resolve_k_formulas(raw, own_folder)
+    return resolve_references(raw, own_folder)
+
+
+def resolve_references(raw: dict, folder: Path) -> dict:
+    """A case mapping with the files it names replaced by their content: `drag.K: {from: ...}` by the K
+    formula (cases.k_formula) and `material: {from: ...}` by the master curve (cases.materials), so the
+    run key follows the content, not the file names. `folder` is where relative names start."""
+    from afms_cli.cases.k_formula import resolve_k_formulas
+    from afms_cli.cases.materials import resolve_material
+
+    return resolve_material(resolve_k_formulas(raw, folder), folder)
 
 
 def _set_path(mapping: dict, path: str, value: Any) -> None:
@@ -373,13 +381,11 @@ def load_case(source: str | Path | dict, model_cls: type[BaseModel], ignore_sect
     CaseError
         One line per problem, each naming the field.
     """
-    from afms_cli.cases.k_formula import resolve_k_formulas
-
     origin = None if isinstance(source, dict) else str(source)
     raw = copy.deepcopy(source) if isinstance(source, dict) else read_yaml(source)
     folder = Path(source).parent if origin is not None else Path.cwd()
     try:
-        raw = resolve_k_formulas(raw, folder)
+        raw = resolve_references(raw, folder)
         return _load(raw, model_cls, ignore_sections)
     except CaseError as error:
         raise CaseError(error.problems, source=origin) from None

@@ -9,8 +9,9 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, field_validator, model_validator
+from pydantic import BaseModel, Discriminator, Field, Tag, field_validator, model_validator
 
+from afms_cli.cases.materials import MasterSource, with_master_values
 from afms_cli.cases.presets import HEAD_RESPONSE_PRESETS
 from afms_cli.cases.quantities import (
     AngleAmplitude,
@@ -30,17 +31,12 @@ from afms_cli.cases.quantities import (
     ViscosityOrZero,
     number,
 )
+from afms_cli.cases.section import Section
 
 #: Most modes a case may ask for (the stable modes are exact far beyond this).
 MAX_MODES = 200
 #: Most frequencies in a band.
 MAX_BAND_POINTS = 2_000_001
-
-
-class Section(BaseModel):
-    """Base of every case section: unknown keys are errors, values are frozen."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
 
 class Fluid(Section):
@@ -78,10 +74,14 @@ class Flagellum(Section):
         return self.diameter if self.diameter is not None else self.diameter_ratio * self.length
 
 
-class Material(Section):
-    """Kelvin-Voigt viscoelastic material (Eq 3.8): modulus, density and damping."""
+class Material(MasterSource):
+    """Kelvin-Voigt viscoelastic material (Eq 3.8): modulus, density and damping.
 
-    youngs_modulus: Modulus = Field(title="Young's (storage) modulus E")
+    With `master` (a DMA master curve, cases.materials), E and the loss factor come from the curve at
+    `at` (Sec 5.2), filled in by the case's own validator.
+    """
+
+    youngs_modulus: Modulus | None = Field(None, title="Young's (storage) modulus E")
     density: DensityOrZero = Field(title="density rho_s (0 = massless)")
     loss_factor: number(ge=0.0) | None = Field(
         None, title="loss factor gamma = eta omega / E, held fixed over a band (NOTES.md)"
@@ -90,6 +90,14 @@ class Material(Section):
 
     @model_validator(mode="after")
     def _one_damping(self):
+        if self.master is not None:
+            if self.viscosity is not None:
+                raise ValueError("a master curve gives the loss factor: remove 'viscosity'")
+            return self
+        if self.at is not None:
+            raise ValueError("'at' places the case on a master curve: give material.from (a master-curve file)")
+        if self.youngs_modulus is None:
+            raise ValueError("youngs_modulus: missing (required), or give material.from (a master-curve file)")
         if (self.loss_factor is None) == (self.viscosity is None):
             raise ValueError("give exactly one of 'loss_factor' (gamma) and 'viscosity' (eta)")
         return self
@@ -288,6 +296,9 @@ class Beam1DCase(Section):
         missing = [name for name, section in physical.items() if section is None]
         if missing:
             raise ValueError(f"missing section(s): {', '.join(missing)} (or give 'groups')")
+        if self.material.master is not None:  # Sec 5.2: E and gamma from the master curve at the frequency
+            material = with_master_values(self.material, self.actuation.frequency, ("youngs_modulus", "loss_factor"))
+            object.__setattr__(self, "material", material)  # the validated case carries the derived values
         flagellum, method = self.flagellum, self.numerics.method
         if method == "exact" and flagellum.taper != 0.0:
             raise ValueError("numerics.method exact is the uniform closed form; it needs flagellum.taper = 0")
