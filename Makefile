@@ -33,7 +33,7 @@ chapter3:
 	$(AFMS) beam1d configs/sec3-7-massless.yaml
 	$(AFMS) beam1d configs/fig3-28.yaml
 	$(AFMS) beam1d configs/fig3-29.yaml
-	$(AFMS) beam1d configs/fig3-30.yaml
+	$(AFMS) beam1d configs/fig3-30-model.yaml
 	$(AFMS) beam1d configs/fig3-31.yaml
 	$(AFMS) beam1d configs/fig3-32.yaml
 	$(AFMS) beam1d configs/fig3-33.yaml

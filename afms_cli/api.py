@@ -55,6 +55,20 @@ def fitk(fit_file: str | Path | dict, *, runs_root: str | Path = "runs", force: 
     return run_fitk(fit_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
 
 
+def compare_exp(compare_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
+                progress: Callable[[str], None] | None = None) -> RunResult:
+    """Fit DMA master curves (Sec 5.2, Eq 5.3) and/or compare experiments with beam1d and bar2d (Sec 3.9, 5.5).
+
+    run.result holds 'C1', 'C2' (their standard errors, the collapse residual) for a materials fit, and
+    'rows', 'max_rel_deviation', 'median_rel_deviation', 'models', 'calibration' for experiments;
+    run.table reads 'predictions', 'curves', 'calibration', 'master_curve', 'dma_points', 'shift_factors';
+    run.run_dir / 'master.yaml' is a master-curve file for `material: {from: ..., at: actuation}`.
+    """
+    from afms_cli.compare_exp import run_compare_exp
+
+    return run_compare_exp(compare_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
+
+
 def steer(steer_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
           progress: Callable[[str], None] | None = None) -> RunResult:
     """Steer a bar2d swimmer by scheduled or closed-loop acoustic and magnetic actuation (Sec 4.8).

@@ -99,6 +99,8 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
         _print_fitk(result.result)
     if command == "steer":
         _print_steer(result.result)
+    if command == "compare-exp":
+        _print_compare(result.result)
     if result.summary.get("plots"):
         print(f"  plots: {', '.join(result.summary['plots'])}")
     return code
@@ -141,19 +143,50 @@ def _print_fitk(result: dict) -> None:
         print(f"  K formulas: {result['regression_file']} in the run folder (use as drag.K: {{from: ..., name: ...}})")
 
 
-def _register_fitk(name: str) -> None:
+#: Commands that run themselves with worker processes: (what the file is, what the workers do).
+JOBS_COMMANDS = {"fitk": ("Fit file (YAML).", "the FSI rows"),
+                 "compare-exp": ("Compare-exp file (YAML): a materials fit and/or experiments.", "the model solves")}
+
+
+def _register_with_jobs(name: str) -> None:
     entry = SOLVERS[name]
+    file_help, workers_help = JOBS_COMMANDS[name]
 
     def command(
-        fit_file: Path = typer.Argument(..., help="Fit file (YAML).", show_default=False),
+        input_file: Path = typer.Argument(..., help=file_help, show_default=False),
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout, nothing else."),
-        force: bool = typer.Option(False, "--force", help="Refit even if the run store has this fit."),
+        force: bool = typer.Option(False, "--force", help="Recompute even if the run store has this input."),
         runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
-        jobs: int = typer.Option(2, "--jobs", "-j", help="Worker processes for the FSI rows (joblib loky)."),
+        jobs: int = typer.Option(2, "--jobs", "-j", help=f"Worker processes for {workers_help} (joblib loky)."),
     ) -> None:
-        raise typer.Exit(_run(name, fit_file, as_json, force, runs, {"jobs": jobs}))
+        raise typer.Exit(_run(name, input_file, as_json, force, runs, {"jobs": jobs}))
 
     app.command(name, help=entry.summary)(command)
+
+
+def _print_compare(result: dict) -> None:
+    if "C1" in result:
+        rms = result["residual_rms"]
+        print(f"  WLF (T0 = {result['reference_temperature_C']:g} C): C1 = {result['C1']:.4g} +- {result['C1_std']:.2g}, "
+              f"C2 = {result['C2']:.4g} +- {result['C2_std']:.2g} K; collapse rms {rms['storage']:.3g} (E), "
+              f"{rms['loss']:.3g} (tan delta) decades; IET factor {result['iet_factor']:.4g}")
+        for item in result.get("material_at", []):
+            print(f"  at {item['f_Hz']:g} Hz: E = {item['E_Pa'] / 1e6:.4g} MPa, loss factor {item['loss_factor']:.4g}"
+                  + (" (extrapolated)" if item["extrapolated"] else ""))
+        print(f"  master curve: {result['master_file']} in the run folder (use as material: {{from: ..., at: actuation}})")
+    for line in result.get("calibration", []):
+        print(f"  calibration {line['group']}: y0a = {line['intercept_um']:.4g} um + {line['slope_um_per_V']:.4g} um/V x Vpp "
+              f"({line['points']} points)")
+    for name, stats in result.get("models", {}).items():
+        if stats["rows"]:
+            print(f"  {name}: |V_model / V_exp - 1| max {stats['max_rel_deviation']:.3f}, median "
+                  f"{stats['median_rel_deviation']:.3f} over {stats['rows']} rows")
+        else:
+            print(f"  {name}: predictions only (no measured velocities)")
+    for row in result.get("rows", []):
+        models = ", ".join(f"{name} {value:.4g}" for name, value in row["V_model_um_s"].items())
+        measured = "-" if row["V_exp_um_s"] is None else f"{row['V_exp_um_s']:.4g}"
+        print(f"    {row['case']}: y0a = {row['y0a_um']:.4g} um ({row['y0a_source']}), V_exp = {measured} um/s; {models}")
 
 
 def _print_steer(result: dict) -> None:
@@ -211,8 +244,8 @@ def build_app() -> typer.Typer:
     """Register every command of the registry on the app (idempotent)."""
     if not app.registered_commands:
         for name, entry in SOLVERS.items():
-            if name == "fitk":
-                _register_fitk(name)
+            if name in JOBS_COMMANDS:
+                _register_with_jobs(name)
             elif name == "sweep":
                 _register_sweep(name)
             else:

@@ -95,6 +95,7 @@ SOLVERS: dict[str, SolverEntry] = {
                     runner="afms_cli.fitk:run_fitk", plot="afms_cli.plots.fitk:plot_run"),
         SolverEntry("steer", "Acoustic and magneto-acoustic steering, closed-loop navigation (Sec 4.8).",
                     runner="afms_cli.steer:run_steer", plot="afms_cli.plots.steer:plot_run"),
-        SolverEntry("compare-exp", "Materials (DMA/WLF) and experiments against the models (Chapter 5).", issue=7),
+        SolverEntry("compare-exp", "Materials (DMA/WLF master curves) and experiments against the models (Sec 3.9, Chapter 5).",
+                    runner="afms_cli.compare_exp:run_compare_exp", plot="afms_cli.plots.compare_exp:plot_run"),
     )
 }

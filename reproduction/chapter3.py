@@ -165,7 +165,7 @@ def main() -> None:
     row("Fig 3-29: small mass against Appendix A over lambda", "less than 5 %", f"{gap29 * 100:.2f} %")
     row("Fig 3-29: v increases with lambda", "yes", "yes" if np.all(np.diff(v29) > 0) else "no")
 
-    fig30 = run("fig3-30")
+    fig30 = run("fig3-30-model")
     experiments = {12: 220.0, 19: 380.0, 26: 620.0, 33: 930.0, 40: 1200.0}  # Table 5-1, right column
     for label in ("lambda = 0.9", "lambda = 0 (uniform)"):
         x, rows = points(fig30, label)

@@ -77,7 +77,7 @@ def test_beam1d_runs_then_answers_from_the_store(runner, app, tmp_path, initial_
 def test_normalised_case_yaml_reruns_into_the_same_folder(runner, app, tmp_path):
     """case.yaml of a run is itself a case file whose key is the run's key (normalisation is idempotent)."""
     runs = tmp_path / "runs"
-    first = json.loads(invoke(runner, app, "beam1d", CONFIGS / "fig3-30.yaml", "--json", "--runs", runs).stdout)
+    first = json.loads(invoke(runner, app, "beam1d", CONFIGS / "fig3-30-model.yaml", "--json", "--runs", runs).stdout)
     again = json.loads(invoke(runner, app, "beam1d", os.path.join(first["run_dir"], "case.yaml"), "--json",
                               "--runs", runs).stdout)
     assert again["cached"] is True and again["case_hash"] == first["case_hash"]

@@ -4,17 +4,7 @@ title: "Table 5-1: K for the PEG swimmer's FSI velocities at five head amplitude
 # L = 180 um, W_y0 = 25 um, lambda = 0.9, E = 10 MPa, loss factor 5 at 4.6 kHz (eta = 1730 Pa s, as Sec 4.5),
 # with a cylindrical head R_H = 25 um and depth W_z = 25 um (the FSI is 2D), f = 4600 Hz. Every one of these
 # is a decision recorded in REPRODUCTION.md, not a thesis number. mode shared also fits one K to all five.
-base:
-  fluid: {viscosity: 20 Pa*s, density: 1000 kg/m^3}
-  head: {shape: cylinder, radius: 25 um, reynolds_speed: 1 mm/s}
-  flagellum: {length: 180 um, section: rectangular, width: 25 um, depth: 25 um, taper: 0.9, second_moment: out_of_plane}
-  material: {youngs_modulus: 10 MPa, viscosity: 1730 Pa*s}
-  drag: {model: crft, K: 3}
-  actuation:
-    frequency: 4600 Hz
-    force_y: {amplitude: 4 mN, phase: 0 deg}
-    target_y0a: 12 um
-  numerics: {bars: 20, periods: 25, velocity_periods: 5}
+base: ../swimmers/kaynak-bar2d.yaml
 fsi:
   table: table5-1.csv
   columns: {y0a_um: actuation.target_y0a}
