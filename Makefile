@@ -2,7 +2,7 @@
 PYTHON ?= python3
 AFMS ?= afms
 
-.PHONY: install test test-slow chapter3 reproduce3 chapter4 reproduce4 bench clean-runs
+.PHONY: install test test-slow chapter3 reproduce3 chapter4 reproduce4 chapter5 reproduce5 bench clean-runs
 
 install:
 	$(PYTHON) -m pip install -e '.[test]'
@@ -74,6 +74,19 @@ chapter4:
 # Prints each Chapter 4 number of the thesis beside ours (the table kept in REPRODUCTION.md).
 reproduce4: chapter4
 	$(PYTHON) reproduction/chapter4.py
+
+# Chapter 5 and Sec 3.9: master curves from (synthetic) DMA sweeps, Kaynak et al.'s experiments against the 1D
+# beam (Fig 3-30) and against the 1D beam, the bar-joint model and the FSI (Table 5-1), and L1's calibration.
+chapter5:
+	$(AFMS) compare-exp configs/materials/phrozen.yaml
+	$(AFMS) compare-exp configs/materials/peg.yaml
+	$(AFMS) compare-exp configs/fig3-30.yaml
+	$(AFMS) compare-exp configs/table5-1.yaml
+	$(AFMS) compare-exp configs/chapter5-L1.yaml
+
+# Prints each Chapter 5 number of the thesis beside ours (the table kept in REPRODUCTION.md).
+reproduce5: chapter5
+	$(PYTHON) reproduction/chapter5.py
 
 bench:
 	$(PYTHON) benchmarks/bench_beam1d_band.py

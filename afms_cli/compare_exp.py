@@ -77,8 +77,14 @@ def _relative(name: str, folder: Path) -> Path:
 
 
 def load_compare(source: str | Path | dict, runs_root: str | Path = "runs",
-                 progress: Callable[[str], None] = quiet) -> LoadedCompare:
+                 progress: Callable[[str], None] = quiet, run_fits: bool = True) -> LoadedCompare:
     """Validate a compare-exp file and everything it refers to, and build every model case.
+
+    Parameters
+    ----------
+    run_fits : bool
+        Run (or look up) the fitk files that give a model's K. False validates them only and stands in
+        their K_start (to check a file without solving anything; the loaded cases are then not the run's).
 
     Raises
     ------
@@ -91,14 +97,14 @@ def load_compare(source: str | Path | dict, runs_root: str | Path = "runs",
     raw = copy.deepcopy(source) if isinstance(source, dict) else read_yaml(source, "compare-exp file")
     folder = Path(source).parent if origin is not None else Path.cwd()
     try:
-        return _load(raw, folder, runs_root, progress)
+        return _load(raw, folder, runs_root, progress, run_fits)
     except CaseError as error:
         if error.source is not None:  # a CSV's own problem names its file
             raise
         raise CaseError(error.problems, source=origin) from None
 
 
-def _load(raw: dict, folder: Path, runs_root, progress) -> LoadedCompare:
+def _load(raw: dict, folder: Path, runs_root, progress, run_fits: bool) -> LoadedCompare:
     from pydantic import ValidationError
 
     from afms_cli.cases.compare_exp import CompareExpFile
@@ -119,7 +125,7 @@ def _load(raw: dict, folder: Path, runs_root, progress) -> LoadedCompare:
             loaded.calibration_rows = read_experiments(
                 check_source(_relative(calibration.table, folder), "experiments.calibration.table"))
         loaded.calibrations = _calibrations(spec, loaded)
-        loaded.models = [_model(i, model, folder, runs_root, progress) for i, model in enumerate(spec.models)]
+        loaded.models = [_model(i, model, folder, runs_root, progress, run_fits) for i, model in enumerate(spec.models)]
         loaded.tasks = _tasks(spec, loaded)
     loaded.identity = {
         "file": spec.model_dump(mode="json", exclude_none=True, exclude={"title", "models"}),
@@ -174,7 +180,7 @@ def _calibrations(spec, loaded: LoadedCompare) -> dict:
     return lines
 
 
-def _model(index: int, model, folder: Path, runs_root, progress) -> ModelBase:
+def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool) -> ModelBase:
     from afms_cli.cases.compare_exp import KFit
     from afms_cli.cases.load import _check_path, _set_path, _validate, read_one_case, resolve_references
     from afms_cli.solvers.compare_exp import model_case_class
@@ -191,7 +197,8 @@ def _model(index: int, model, folder: Path, runs_root, progress) -> ModelBase:
         if not isinstance(drag, dict):
             raise CaseError(f"{where}.case.drag: must be a section")
         if isinstance(model.K, KFit):
-            drag["K"], K_source = _fitted_K(where, _relative(model.K.fit, folder), runs_root, progress), model.K.fit
+            drag["K"] = _fitted_K(where, _relative(model.K.fit, folder), runs_root, progress, run_fits)
+            K_source = model.K.fit
         elif isinstance(model.K, dict):
             drag["K"], K_source = dict(model.K), str(model.K.get("from"))
             raw = resolve_references(raw, folder)
@@ -214,13 +221,15 @@ def _model(index: int, model, folder: Path, runs_root, progress) -> ModelBase:
     return ModelBase(model.name, model.command, raw, case, raw.get("drag", {}).get("K"), K_source, model.swimmers)
 
 
-def _fitted_K(where: str, path: Path, runs_root, progress) -> float:
-    """The K of a fitk file: its shared K, or its one case's K."""
-    from afms_cli.fitk import run_fitk
+def _fitted_K(where: str, path: Path, runs_root, progress, run_fits: bool = True) -> float:
+    """The K of a fitk file: its shared K, or its one case's K (its K_start when `run_fits` is False)."""
+    from afms_cli.fitk import load_fit, run_fitk
 
     if not path.is_file():
         raise CaseError(f"{where}.K.fit: no such fitk file: {path}")
     try:
+        if not run_fits:
+            return float(load_fit(path).K_start)
         result = run_fitk(path, runs_root=runs_root, progress=progress).result
     except CaseError as error:
         raise CaseError([f"{where}.K.fit: {line}" for line in error.lines()]) from None
@@ -389,7 +398,10 @@ def _materials(loaded: LoadedCompare, progress) -> dict:
     factor, anchor = 1.0, None
     if spec.iet is not None:
         try:
-            factor, anchor = iet_factor(curve, spec.iet.modulus, spec.iet.frequency)
+            # Sec 5.4: the IET modulus is a room-temperature value "equivalent to the lowest frequency": by
+            # default the sweep's lowest frequency read at T0 (inside the curve, not at its least certain edge)
+            frequency = spec.iet.frequency if spec.iet.frequency is not None else float(dma.frequency_Hz.min())
+            factor, anchor = iet_factor(curve, spec.iet.modulus, frequency)
         except ValueError as error:
             raise CaseError(f"dma.iet: {error}") from None
     E_master = E_dma * factor

@@ -19,12 +19,20 @@ def make_targets():
 
 def test_every_case_file_is_run_by_a_make_target():
     listed = {path for _, path in make_targets()}
-    shipped = {str(path.relative_to(REPO)) for path in [*CONFIGS.glob("*.yaml"), *(CONFIGS / "fsi").glob("*.yaml")]}
+    materials = [path for path in (CONFIGS / "materials").glob("*.yaml") if not path.name.endswith(".master.yaml")]
+    shipped = {str(path.relative_to(REPO)) for path in [*CONFIGS.glob("*.yaml"), *(CONFIGS / "fsi").glob("*.yaml"),
+                                                        *materials]}
     assert shipped == listed
 
 
 @pytest.mark.parametrize("command, path", make_targets())
 def test_every_case_file_validates(command, path):
+    if command == "compare-exp":
+        from afms_cli.compare_exp import load_compare
+
+        loaded = load_compare(REPO / path, run_fits=False)  # validates the fit files without solving them
+        assert loaded.dma is not None or loaded.tasks
+        return
     if command == "steer":
         from afms_cli.steer import load_steer
 
@@ -46,6 +54,17 @@ def test_every_case_file_validates(command, path):
     entry = SOLVERS[command]
     loaded = load_case(REPO / path, entry.load("case_model"), entry.ignored_sections)
     assert loaded.points
+
+
+#: The swimmer cases other files refer to (configs/swimmers/), and the command each one is a case of.
+SWIMMERS = {"sec3-9-kaynak": "beam1d", "kaynak-bar2d": "bar2d", "L1": "bar2d"}
+
+
+def test_every_swimmer_case_validates():
+    assert {path.stem for path in (CONFIGS / "swimmers").glob("*.yaml")} == set(SWIMMERS)
+    for name, command in SWIMMERS.items():
+        entry = SOLVERS[command]
+        assert load_case(CONFIGS / "swimmers" / f"{name}.yaml", entry.load("case_model")).points
 
 
 #: What each layer may import from afms_cli (prefixes) and which third-party packages it must not.

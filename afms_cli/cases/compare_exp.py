@@ -7,7 +7,7 @@
       reference_temperature: 25 C          # T0 of Eq 5.3
       degree: 4                            # polynomial master curves in log10 of the reduced frequency
       fit_on: [storage, loss]              # which curves C1 and C2 collapse
-      iet: {modulus: 100 MPa}              # anchors E at the lowest reduced frequency (or at `frequency`)
+      iet: {modulus: 100 MPa}              # anchors E at the DMA's lowest frequency at T0 (or at `frequency`)
       evaluate_at: [100 Hz, 500 Hz]        # E and gamma reported at these frequencies
     experiments:                           # optional
       table: L1.csv                        # swimmer, f_Hz, Vpp_V, y0a_um, V_ave_um_s, ... (afms_cli.experiments)
@@ -44,7 +44,7 @@ class IetSpec(Section):
     """The impulse-excitation modulus that anchors E (Sec 5.4)."""
 
     modulus: Modulus = Field(title="IET modulus E")
-    frequency: Frequency | None = Field(None, title="reduced frequency it holds at (default: the curve's lowest)")
+    frequency: Frequency | None = Field(None, title="reduced frequency it holds at (default: the DMA's lowest frequency, at T0)")
 
 
 class DmaSpec(Section):

@@ -123,8 +123,8 @@ def _deviation(predictions, folder: Path) -> str:
     fsi = fsi[fsi["fsi_rel_deviation"].notna()]
     if len(fsi):
         ax.plot(fsi[x], 100 * fsi["fsi_rel_deviation"], "s--", color="k", mfc="none", label="FSI")
-    for band, style in zip(DEVIATION_BANDS, (":", "--")):
-        ax.axhspan(-100 * band, 100 * band, color="0.9" if band == DEVIATION_BANDS[0] else "0.96", zorder=0)
+    for band, style, shade in sorted(zip(DEVIATION_BANDS, (":", "--"), ("0.88", "0.96")), reverse=True):
+        ax.axhspan(-100 * band, 100 * band, color=shade, zorder=0)  # the wider band first, under the narrower
         ax.axhline(100 * band, color="0.5", ls=style, lw=0.8)
         ax.axhline(-100 * band, color="0.5", ls=style, lw=0.8)
     ax.axhline(0, color="k", lw=0.6)

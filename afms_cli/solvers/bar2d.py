@@ -843,4 +843,8 @@ def validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) ->
         warnings.append(ValidityWarning("unsettled", f"the per-period speed {spread} (settle_rtol "
                                         f"{case.numerics.settle_rtol:g}) over the last "
                                         f"{max(case.numerics.velocity_periods, 2)} periods: integrate more periods"))
+    from afms_cli.cases.materials import master_warnings
+
+    warnings += [ValidityWarning(bound, message) for bound, message in
+                 master_warnings(case.material, case.actuation.frequency)]  # a master curve outside its data (Sec 5.2)
     return warnings

@@ -535,6 +535,11 @@ def _solve_point(case: Beam1DCase, progress: Callable[[str], None]) -> PointResu
         summary["transient"] = transient_summary
         tables["transient"] = transient_table
     warnings = _validity(case, problem, frequencies, values) + _convergence_warnings(case, summary["convergence"])
+    if case.material is not None:  # a master-curve material outside its data (Sec 5.2)
+        from afms_cli.cases.materials import master_warnings
+
+        warnings += [ValidityWarning(bound, message) for bound, message in
+                     master_warnings(case.material, case.actuation.frequency if case.actuation.band is None else None)]
     return PointResult(summary=summary, tables=tables, warnings=warnings)
 
 

@@ -149,7 +149,7 @@ def predict(command: str, case_json: dict) -> dict:
     -------
     dict
         V_um_s, y0a_um (the model's head amplitude), E_Pa and loss_factor (its material at the run's
-        frequency; None for a bar2d material given by viscosity), warnings [(bound, message)].
+        frequency), warnings [(bound, message)].
 
     Raises
     ------
@@ -157,7 +157,6 @@ def predict(command: str, case_json: dict) -> dict:
         Naming the command and the solver's message.
     """
     from afms_cli.cases.load import _validate
-    from afms_cli.cases.materials import master_warnings
 
     case = _validate(case_json, model_case_class(command), "")
     if command == "beam1d":
@@ -172,9 +171,8 @@ def predict(command: str, case_json: dict) -> dict:
         raise SolverError(f"afms {command} gave a non-finite velocity")
     material = case.material
     gamma = material.loss_factor if command == "beam1d" else None
-    if command == "bar2d" and material.youngs_modulus:
-        gamma = material.viscosity * 2.0 * math.pi * case.actuation.frequency / material.youngs_modulus  # Eq 5.1
-    warnings = [(w.bound, w.message) for w in result.warnings]
-    warnings += master_warnings(material, case.actuation.frequency)
+    if gamma is None:  # a viscosity: gamma = 2 pi f eta / E at the run's frequency (Eq 5.1)
+        gamma = material.viscosity * 2.0 * math.pi * case.actuation.frequency / material.youngs_modulus
+    warnings = [(w.bound, w.message) for w in result.warnings]  # including a master curve's extrapolation
     return {"V_um_s": float(velocity), "y0a_um": float(y0a_um), "E_Pa": material.youngs_modulus,
             "loss_factor": gamma, "warnings": warnings}
