@@ -95,6 +95,7 @@ bench:
 	$(PYTHON) benchmarks/bench_bar2d.py
 	$(PYTHON) benchmarks/bench_fitk.py
 	$(PYTHON) benchmarks/bench_steer.py
+	$(PYTHON) benchmarks/bench_compare_exp.py
 
 clean-runs:
 	rm -rf runs

@@ -556,6 +556,8 @@ def _columns(records: list[dict]) -> dict:
 def _run_tasks(tasks: list[Task], models: list[ModelBase], jobs: int) -> list[dict]:
     """predict() over the tasks (joblib loky when jobs > 1); a failure names the row or curve and the model."""
     commands = [models[task.model].command for task in tasks]
+    if all(command == "beam1d" for command in commands):
+        jobs = 1  # a beam1d solve takes ~7 ms, less than starting workers (BENCHMARKS.md)
     if jobs > 1 and len(tasks) > 1:
         from joblib import Parallel, delayed
 

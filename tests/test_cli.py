@@ -45,11 +45,8 @@ def test_help_lists_the_seven_commands(runner, app):
     assert set(SOLVERS) == set(DESIGN_CARD_COMMANDS)
 
 
-@pytest.mark.parametrize("name", [n for n in DESIGN_CARD_COMMANDS if not SOLVERS[n].built])
-def test_commands_not_built_say_so_and_exit_2(runner, app, name):
-    result = invoke(runner, app, name, "anything.yaml")
-    assert result.exit_code == 2
-    assert "not built yet" in result.output
+def test_every_design_card_command_is_built():
+    assert all(SOLVERS[name].built for name in DESIGN_CARD_COMMANDS)
 
 
 def test_beam1d_runs_then_answers_from_the_store(runner, app, tmp_path, initial_case):

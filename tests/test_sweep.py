@@ -255,7 +255,7 @@ BAD_SWEEPS = {
                                                                   "spacing": "log"}), "log spacing"),
     "unknown key": (lambda s: s.update(axis=[]), "axis: unknown key"),
     "missing command": (lambda s: s.pop("command"), "command: missing"),
-    "command not built": (lambda s: s.update(command="compare-exp"), "not built yet"),
+    "compare-exp runs its own file": (lambda s: s.update(command="compare-exp"), "runs its own file"),
     "command with its own file": (lambda s: s.update(command="fitk"), "runs its own file"),
     "zip of unequal axes": (lambda s: s.update(combine="zip"), "zip"),
     "duplicate axis": (lambda s: s["axes"].append({"parameter": "groups.Sp", "values": [1]}), "appears twice"),
