@@ -30,6 +30,8 @@ from afms_cli.store import RunStore, case_key
 
 #: The master-curve file a materials fit writes into its run folder.
 MASTER_FILE = "master.yaml"
+#: A WLF fit whose relative standard error or C1-C2 correlation exceeds these cannot separate C1 from C2.
+UNDETERMINED_REL_STD, UNDETERMINED_CORRELATION = 0.5, 0.9999
 
 
 @dataclass(frozen=True)
@@ -62,6 +64,7 @@ class Task:
 class LoadedCompare:
     spec: Any  # cases.compare_exp.CompareExpFile
     folder: Path
+    origin: str | None = None  # the file, for messages
     dma: Any = None  # experiments.DmaData
     rows: list = field(default_factory=list)
     calibration_rows: list = field(default_factory=list)
@@ -77,34 +80,42 @@ def _relative(name: str, folder: Path) -> Path:
 
 
 def load_compare(source: str | Path | dict, runs_root: str | Path = "runs",
-                 progress: Callable[[str], None] = quiet, run_fits: bool = True) -> LoadedCompare:
+                 progress: Callable[[str], None] = quiet, run_fits: bool = True, jobs: int = 2) -> LoadedCompare:
     """Validate a compare-exp file and everything it refers to, and build every model case.
+
+    Everything is validated first with the fits' K_start standing in for their K, so that a bad row or
+    model fails before any fitk file is run.
 
     Parameters
     ----------
     run_fits : bool
-        Run (or look up) the fitk files that give a model's K. False validates them only and stands in
-        their K_start (to check a file without solving anything; the loaded cases are then not the run's).
+        Run (or look up) the fitk files that give a model's K. False validates them only and keeps their
+        K_start (to check a file without solving anything; the loaded cases are then not the run's).
+    jobs : int
+        Worker processes of those fits.
 
     Raises
     ------
     CaseError
         One line per problem: the file's field, or the CSV's file, row and column.
     """
+    from afms_cli.cases.compare_exp import KFit
     from afms_cli.cases.load import read_yaml
 
     origin = None if isinstance(source, dict) else str(source)
     raw = copy.deepcopy(source) if isinstance(source, dict) else read_yaml(source, "compare-exp file")
     folder = Path(source).parent if origin is not None else Path.cwd()
     try:
-        return _load(raw, folder, runs_root, progress, run_fits)
+        draft = _load(raw, folder, runs_root, progress, False, jobs, origin)
+        needs_fits = any(isinstance(model.K, KFit) for model in draft.spec.models)
+        return _load(raw, folder, runs_root, progress, True, jobs, origin) if run_fits and needs_fits else draft
     except CaseError as error:
         if error.source is not None:  # a CSV's own problem names its file
             raise
         raise CaseError(error.problems, source=origin) from None
 
 
-def _load(raw: dict, folder: Path, runs_root, progress, run_fits: bool) -> LoadedCompare:
+def _load(raw: dict, folder: Path, runs_root, progress, run_fits: bool, jobs: int, origin: str | None) -> LoadedCompare:
     from pydantic import ValidationError
 
     from afms_cli.cases.compare_exp import CompareExpFile
@@ -115,7 +126,7 @@ def _load(raw: dict, folder: Path, runs_root, progress, run_fits: bool) -> Loade
         spec = CompareExpFile.model_validate(raw)
     except ValidationError as error:
         raise CaseError(format_validation_error(error, model_cls=CompareExpFile)) from None
-    loaded = LoadedCompare(spec, folder)
+    loaded = LoadedCompare(spec, folder, origin)
     if spec.dma is not None:
         loaded.dma = read_dma(check_source(_relative(spec.dma.table, folder), "dma.table"))
     if spec.experiments is not None:
@@ -125,10 +136,12 @@ def _load(raw: dict, folder: Path, runs_root, progress, run_fits: bool) -> Loade
             loaded.calibration_rows = read_experiments(
                 check_source(_relative(calibration.table, folder), "experiments.calibration.table"))
         loaded.calibrations = _calibrations(spec, loaded)
-        loaded.models = [_model(i, model, folder, runs_root, progress, run_fits) for i, model in enumerate(spec.models)]
+        loaded.models = [_model(i, model, folder, runs_root, progress, run_fits, jobs) for i, model in enumerate(spec.models)]
         loaded.tasks = _tasks(spec, loaded)
     loaded.identity = {
-        "file": spec.model_dump(mode="json", exclude_none=True, exclude={"title", "models"}),
+        # the CSVs enter by their content below, not by their names
+        "file": spec.model_dump(mode="json", exclude_none=True, exclude={
+            "title": True, "models": True, "dma": {"table"}, "experiments": {"table": True, "calibration": {"table"}}}),
         "dma": _digest(loaded.dma),
         "rows": [asdict(row) for row in loaded.rows],
         "calibration_rows": [asdict(row) for row in loaded.calibration_rows],
@@ -180,7 +193,7 @@ def _calibrations(spec, loaded: LoadedCompare) -> dict:
     return lines
 
 
-def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool) -> ModelBase:
+def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool, jobs: int) -> ModelBase:
     from afms_cli.cases.compare_exp import KFit
     from afms_cli.cases.load import _check_path, _set_path, _validate, read_one_case, resolve_references
     from afms_cli.solvers.compare_exp import model_case_class
@@ -197,7 +210,7 @@ def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool)
         if not isinstance(drag, dict):
             raise CaseError(f"{where}.case.drag: must be a section")
         if isinstance(model.K, KFit):
-            drag["K"] = _fitted_K(where, _relative(model.K.fit, folder), runs_root, progress, run_fits)
+            drag["K"] = _fitted_K(where, _relative(model.K.fit, folder), runs_root, progress, run_fits, jobs)
             K_source = model.K.fit
         elif isinstance(model.K, dict):
             drag["K"], K_source = dict(model.K), str(model.K.get("from"))
@@ -207,6 +220,9 @@ def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool)
     actuation = raw.get("actuation")
     if not isinstance(actuation, dict):
         raise CaseError(f"{where}.case.actuation: missing (the frequency and head motion of the swimmer)")
+    if "band" in actuation:
+        raise CaseError(f"{where}.case.actuation.band: a model case has one frequency (each row sets its own): "
+                        "give actuation.frequency")
     motion = actuation.get("head_motion")
     if model.command == "beam1d" and not (isinstance(motion, dict) and "y0a" in motion):
         raise CaseError(f"{where}.case.actuation.head_motion: a model is driven by the rows' head amplitudes: give "
@@ -221,7 +237,7 @@ def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool)
     return ModelBase(model.name, model.command, raw, case, raw.get("drag", {}).get("K"), K_source, model.swimmers)
 
 
-def _fitted_K(where: str, path: Path, runs_root, progress, run_fits: bool = True) -> float:
+def _fitted_K(where: str, path: Path, runs_root, progress, run_fits: bool = True, jobs: int = 2) -> float:
     """The K of a fitk file: its shared K, or its one case's K (its K_start when `run_fits` is False)."""
     from afms_cli.fitk import load_fit, run_fitk
 
@@ -230,7 +246,7 @@ def _fitted_K(where: str, path: Path, runs_root, progress, run_fits: bool = True
     try:
         if not run_fits:
             return float(load_fit(path).K_start)
-        result = run_fitk(path, runs_root=runs_root, progress=progress).result
+        result = run_fitk(path, runs_root=runs_root, progress=progress, jobs=jobs).result
     except CaseError as error:
         raise CaseError([f"{where}.K.fit: {line}" for line in error.lines()]) from None
     if result.get("shared"):
@@ -347,16 +363,26 @@ def run_compare_exp(source: str | Path | dict, *, runs_root: str | Path = "runs"
     SolverError
         A failed fit or model solve, naming the row, the model and the solver's message (nothing is written).
     """
+    from afms_cli.cases.compare_exp import KFit
+
     progress = progress or quiet
-    loaded = load_compare(source, runs_root, progress)
+    loaded = load_compare(source, runs_root, progress, run_fits=False)
+    material = None
+    if loaded.dma is not None:  # a few tens of ms: a bad DMA table fails before any fitk file is run
+        try:
+            material = _materials(loaded)
+        except CaseError as error:
+            raise CaseError(error.problems, source=error.source or loaded.origin) from None
+    if any(isinstance(model.K, KFit) for model in loaded.spec.models):
+        loaded = load_compare(source, runs_root, progress, jobs=jobs)
     key = case_key("compare-exp", loaded.identity)
     store = RunStore(runs_root)
     existing = store.find("compare-exp", key)
     if existing is not None and not force:
         return RunResult("compare-exp", existing, True, key, store.read_summary(existing))
     result, tables, texts, warnings = {}, {}, {}, []
-    if loaded.dma is not None:
-        material = _materials(loaded, progress)
+    if material is not None:
+        progress(material["message"])
         result.update(material["result"])
         tables.update(material["tables"])
         texts[MASTER_FILE] = material["master_text"]
@@ -373,7 +399,7 @@ def run_compare_exp(source: str | Path | dict, *, runs_root: str | Path = "runs"
                      case_file="compare.yaml", texts=texts)
 
 
-def _materials(loaded: LoadedCompare, progress) -> dict:
+def _materials(loaded: LoadedCompare) -> dict:
     """The WLF fit, the IET anchor and the master curves (Sec 5.2, 5.4)."""
     import numpy as np
     import yaml
@@ -391,15 +417,17 @@ def _materials(loaded: LoadedCompare, progress) -> dict:
         raise CaseError(f"{where}: {error}") from None
     except SolverError as error:
         raise SolverError(f"{where}: {error} (T0 = {spec.reference_temperature:g} C, degree {spec.degree})") from None
-    progress(f"compare-exp: WLF C1 = {fit.C1:.4g} +- {fit.C1_std:.2g}, C2 = {fit.C2:.4g} +- {fit.C2_std:.2g} K "
-             f"(collapse rms {fit.residual_rms['storage']:.3g} / {fit.residual_rms['loss']:.3g} decades)")
+    message = (f"compare-exp: WLF C1 = {fit.C1:.4g} +- {fit.C1_std:.2g}, C2 = {fit.C2:.4g} +- {fit.C2_std:.2g} K "
+               f"(collapse rms {fit.residual_rms['storage']:.3g} / {fit.residual_rms['loss']:.3g} decades)")
+    sensitivity = _degree_sensitivity(dma, spec, fit)
     curve = fit.curve(spec.curve_points)
     E_dma = np.asarray(curve["E_Pa"], float)
     factor, anchor = 1.0, None
     if spec.iet is not None:
         try:
             # Sec 5.4: the IET modulus is a room-temperature value "equivalent to the lowest frequency": by
-            # default the sweep's lowest frequency read at T0 (inside the curve, not at its least certain edge)
+            # default the sweep's lowest frequency read at T0, a measured point (the curve's low end when T0
+            # is the highest temperature measured, as for PEG)
             frequency = spec.iet.frequency if spec.iet.frequency is not None else float(dma.frequency_Hz.min())
             factor, anchor = iet_factor(curve, spec.iet.modulus, frequency)
         except ValueError as error:
@@ -414,7 +442,7 @@ def _materials(loaded: LoadedCompare, progress) -> dict:
         "loss_factor": [float(v) for v in gamma],
         "iet": None if spec.iet is None else {"modulus_Pa": float(spec.iet.modulus), "frequency_Hz": float(anchor),
                                                "factor": float(factor)},
-        "residual_rms": {k: float(v) for k, v in fit.residual_rms.items()},
+        "residual_rms": {k: float(v) for k, v in fit.residual_rms.items()}, "fit_on": list(spec.fit_on),
         "source": f"afms compare-exp WLF fit of {dma.path.name} (degree {spec.degree}, fit on {', '.join(spec.fit_on)})",
     }
     master = {k: v for k, v in master.items() if v is not None}
@@ -429,13 +457,24 @@ def _materials(loaded: LoadedCompare, progress) -> dict:
                  "message": f"dma.evaluate_at: beyond the master curve's {10**log_f[0]:.3g}-{10**log_f[-1]:.3g} Hz, "
                  "E and the loss factor are extrapolated (a straight line in log-log)"}] \
         if any(item["extrapolated"] for item in material_at) else []
+    relative = max(fit.C1_std / fit.C1, fit.C2_std / fit.C2)
+    if relative > UNDETERMINED_REL_STD or abs(fit.correlation) > UNDETERMINED_CORRELATION:
+        warnings.append({"bound": "wlf_undetermined", "points": 1, "message": (
+            f"the DMA data do not fix C1 and C2 apart (standard error {100 * relative:.0f} % of the constant, correlation "
+            f"{fit.correlation:.5f}); only C1/C2 = {fit.C1 / fit.C2:.4g} 1/K is determined: measure more temperatures "
+            "further from T0, or give dma.C_start from the literature")})
+    if "loss" not in spec.fit_on:
+        warnings.append({"bound": "loss_not_collapsed", "points": 1, "message": (
+            f"the loss-factor master curve follows shifts fitted on E only (its collapse rms is "
+            f"{fit.residual_rms['loss']:.3g} decades against {fit.residual_rms['storage']:.3g} for E): gamma on it is "
+            "as good as TTS holds for the loss factor (Sec 5.4: it does not for PEG)")})
     result = {
         "C1": float(fit.C1), "C2": float(fit.C2), "C1_std": float(fit.C1_std), "C2_std": float(fit.C2_std),
         "C1_C2_correlation": float(fit.correlation), "reference_temperature_C": float(spec.reference_temperature),
         "residual_rms": {k: float(v) for k, v in fit.residual_rms.items()}, "fit_on": list(spec.fit_on),
         "degree": spec.degree, "nfev": int(fit.nfev), "iet_factor": float(factor),
         "master_range_Hz": [float(10 ** log_f[0]), float(10 ** log_f[-1])],
-        "material_at": material_at, "master_file": MASTER_FILE,
+        "material_at": material_at, "master_file": MASTER_FILE, "degree_sensitivity": sensitivity,
     }
     temperatures = np.asarray(fit.temperatures_C, float)
     tables = {
@@ -451,7 +490,27 @@ def _materials(loaded: LoadedCompare, progress) -> dict:
         tables["material_at"] = {key: table_column([item[key] for item in material_at]) for key in material_at[0]}
     text = ("# A master-curve file written by afms compare-exp: use it in a beam1d or bar2d case as\n"
             "#   material: {from: master.yaml, at: actuation}\n" + yaml.safe_dump(master, sort_keys=False))
-    return {"result": result, "tables": tables, "master_text": text, "warnings": warnings}
+    return {"result": result, "tables": tables, "master_text": text, "warnings": warnings, "message": message}
+
+
+def _degree_sensitivity(dma, spec, fit) -> dict:
+    """How far C1 and C2 move at the neighbouring degrees: a model error the standard errors leave out
+    (the master curve's shape, REPRODUCTION.md note L). {C1, C2: largest |change|, degrees: those tried}."""
+    from afms_cli.solvers.materials import MAX_DEGREE, MIN_DEGREE, fit_master_curves
+
+    changes, degrees = {"C1": 0.0, "C2": 0.0}, []
+    for degree in (spec.degree - 1, spec.degree + 1):
+        if not MIN_DEGREE <= degree <= MAX_DEGREE:
+            continue
+        try:
+            other = fit_master_curves(dma.temperature_C, dma.frequency_Hz, dma.storage_modulus_Pa, dma.tan_delta,
+                                      reference_C=spec.reference_temperature, degree=degree,
+                                      fit_on=tuple(spec.fit_on), C_start=(fit.C1, fit.C2))
+        except (ValueError, SolverError):
+            continue  # too few points for that degree, or a fit that fails there: no figure from it
+        degrees.append(degree)
+        changes = {"C1": max(changes["C1"], abs(other.C1 - fit.C1)), "C2": max(changes["C2"], abs(other.C2 - fit.C2))}
+    return {**changes, "degrees": degrees}
 
 
 def _solve_task(task: Task, command: str) -> dict:
@@ -480,19 +539,18 @@ def _compare(loaded: LoadedCompare, jobs: int, progress) -> dict:
             item["points"] += 1
         if task.kind == "curve":
             curves.append({"model": model.name, "group": task.label, "f_Hz": task.frequency,
-                           "y0a_um": task.amplitude * 1e6, "Vpp_V": task.voltage, "V_model_um_s": answer["V_um_s"]})
+                           "y0a_um": _micro(task.amplitude), "Vpp_V": task.voltage, "V_model_um_s": answer["V_um_s"]})
             continue
         row = rows_by_label[task.label]
         case = _validate(task.case_json, model_case_class(model.command), "")
-        measured = None if row.V_ave is None else row.V_ave * 1e6
+        measured = _micro(row.V_ave)
         speed = row.V_ave if row.V_ave is not None else answer["V_um_s"] * 1e-6
         Re_swim, Re_osc = swimmer_reynolds(case, speed, task.amplitude, task.frequency)
         predictions.append({
             "case": row.label, "swimmer": row.swimmer, "f_Hz": row.frequency, "Vpp_V": row.voltage,
-            "y0a_um": task.amplitude * 1e6, "y0a_source": "measured" if row.y0a is not None else "calibration",
-            "y0a_err_um": None if row.y0a_err is None else row.y0a_err * 1e6,
-            "V_exp_um_s": measured, "V_exp_err_um_s": None if row.V_ave_err is None else row.V_ave_err * 1e6,
-            "V_fsi_um_s": None if row.V_fsi is None else row.V_fsi * 1e6,
+            "y0a_um": _micro(task.amplitude), "y0a_source": "measured" if row.y0a is not None else "calibration",
+            "y0a_err_um": _micro(row.y0a_err), "V_exp_um_s": measured, "V_exp_err_um_s": _micro(row.V_ave_err),
+            "V_fsi_um_s": _micro(row.V_fsi),
             "model": model.name, "command": model.command, "K": model.K if isinstance(model.K, (int, float)) else None,
             "V_model_um_s": answer["V_um_s"], "y0a_model_um": answer["y0a_um"],
             "rel_deviation": relative_deviation(answer["V_um_s"], measured),
@@ -545,8 +603,15 @@ def _compare(loaded: LoadedCompare, jobs: int, progress) -> dict:
         points = [r for r in list(loaded.calibration_rows) + (list(loaded.rows) if spec.experiments.calibration.use_rows
                                                                else []) if r.voltage is not None and r.y0a is not None]
         tables["calibration_points"] = _columns([{"swimmer": r.swimmer, "f_Hz": r.frequency, "Vpp_V": r.voltage,
-                                                  "y0a_um": r.y0a * 1e6, "group": _group(spec, r)} for r in points])
+                                                  "y0a_um": _micro(r.y0a), "group": _group(spec, r)} for r in points])
     return {"result": result, "tables": tables, "warnings": warnings}
+
+
+def _micro(value: float | None) -> float | None:
+    """An SI value in micro-units, as the CSV wrote it (12 significant digits: 220 um/s, not 219.99999999999997)."""
+    from afms_cli.units import round_significant
+
+    return None if value is None else round_significant(value * 1e6)
 
 
 def _columns(records: list[dict]) -> dict:

@@ -105,8 +105,11 @@ def read_dma(path: Path) -> DmaData:
                 raise csv_problem(path, int(bad[0]) + 1, name, f"the {what} must be > 0, got {body[bad[0]][index]}")
         columns[symbol] = values
     tan_delta = columns[loss_symbol] if loss_symbol == "tan_delta" else columns["E_loss"] / columns["E_storage"]
-    if np.unique(columns["T"]).size < 2:
-        raise csv_problem(path, None, symbols["T"], "needs at least two temperatures (the WLF shift, Eq 5.3, is between them)")
+    from afms_cli.solvers.materials import MIN_TEMPERATURES
+
+    if np.unique(columns["T"]).size < MIN_TEMPERATURES:
+        raise csv_problem(path, None, symbols["T"], f"needs at least {MIN_TEMPERATURES} temperatures (two fix only one "
+                          "shift difference, not both WLF constants of Eq 5.3)")
     return DmaData(path, columns["T"], columns["f"], columns["E_storage"], tan_delta)
 
 

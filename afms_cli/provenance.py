@@ -12,8 +12,9 @@ import hashlib
 from pathlib import Path
 
 #: Package-relative globs of the modules whose code determines results.
-RESULT_MODULES = ("physics/*.py", "solvers/*.py", "cases/*.py", "units.py", "runs.py", "sweep.py", "sweep_report.py", "optimise.py", "store.py", "registry.py",
-                  "fitk.py", "fsi.py", "steer.py")
+RESULT_MODULES = ("physics/*.py", "solvers/*.py", "cases/*.py", "units.py", "runs.py", "sweep.py", "sweep_report.py", "optimise.py",
+                  "store.py", "registry.py",
+                  "fitk.py", "fsi.py", "steer.py", "compare_exp.py", "experiments.py")
 
 
 @functools.lru_cache(maxsize=1)

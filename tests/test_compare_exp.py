@@ -149,7 +149,7 @@ def test_reynolds_warning_when_the_swimmer_is_not_slow(tmp_path):
                           runs_root=tmp_path / "runs", jobs=1)
     bounds = {warning["bound"] for warning in run.warnings}
     assert "reynolds_swimming" in bounds
-    assert run.result["max_Re_swimming"] == pytest.approx(1000 * 0.22 * 230e-6 / 1e-3, rel=1e-9)
+    assert run.result["max_Re_swimming"] == pytest.approx(1000 * 0.22 * 180e-6 / 1e-3, rel=1e-9)
 
 
 def test_model_curves_cover_the_range(tmp_path):
@@ -250,7 +250,7 @@ BAD_DMA = [
     ("T_C,f_Hz,E_storage_Pa\n5,1,1e7\n", "give exactly one of tan_delta and E_loss_Pa"),
     (DMA_HEADER + "5,-1,1e7,0.1\n10,1,1e7,0.1\n", "row 1, column f_Hz: the frequency must be > 0"),
     (DMA_HEADER + "5,1,1e7,0.1\n10,1,abc,0.1\n", "row 2, column E_storage_Pa: 'abc' is not a number"),
-    (DMA_HEADER + "5,1,1e7,0.1\n5,2,1e7,0.1\n", "at least two temperatures"),
+    (DMA_HEADER + "5,1,1e7,0.1\n10,2,1e7,0.1\n", "at least 3 temperatures"),
     ("T_K,f_Hz,E_storage_Pa,tan_delta\n278,1,1e7,0.1\n", "column T_K"),
     (DMA_HEADER + "5,1,1e7,0.1\n10,1,1e7,0.1\n15,1,1e7,0.1\n", "dma"),
 ]
@@ -285,6 +285,11 @@ BAD_FILES = [
      "give a prescribed head_motion"),
     ({"experiments": {"table": "rows.csv"}, "models": [{"name": "b", "command": "beam1d",
                                                          "case": {**SEC39_SWIMMER, "scan": {}}}]}, "a model is one case"),
+    ({"experiments": {"table": "rows.csv"}, "models": [{"name": "b", "command": "beam1d", "case": SEC39_SWIMMER,
+                                                         "swimmers": ["s"]}]}, "the first model is the primary one"),
+    ({"experiments": {"table": "rows.csv"}, "models": [{"name": "b", "command": "beam1d", "case": {
+        **SEC39_SWIMMER, "actuation": {"band": {"start": "1 kHz", "stop": "5 kHz"}, "head_motion": {
+            "y0a": "12 um", "theta0a": "0 rad", "phi_h": "180 deg"}}}}]}, "a model case has one frequency"),
 ]
 
 
@@ -313,3 +318,37 @@ def test_load_names_the_file_for_a_bad_model_case(tmp_path):
     case["flagellum"]["length"] = "-1 um"
     with pytest.raises(CaseError, match=r"models\[0\] \(b\)\.case: .*flagellum.length"):
         load_compare(setup(tmp_path, models=[{"name": "b", "command": "beam1d", "case": case}]))
+
+
+def test_a_bad_row_fails_before_any_fitk_file_is_run(tmp_path, app):
+    (tmp_path / "fit.yaml").write_text(yaml.safe_dump({"base": copy.deepcopy(CHEAP), "fsi": {
+        "table": "fsi.csv", "columns": {"f_Hz": "actuation.frequency"}}}))
+    (tmp_path / "fsi.csv").write_text("case,f_Hz,V_ave_um_s\none,1000,200\n")
+    rows = "swimmer,f_Hz,Vpp_V\ns,1000,100\n"  # no amplitude and no calibration
+    model = {"name": "bars", "command": "bar2d", "case": copy.deepcopy(CHEAP), "K": {"fit": "fit.yaml"}}
+    result = invoke(app, "compare-exp", setup(tmp_path, rows, [model]), "--runs", tmp_path / "runs")
+    assert result.exit_code == 2 and "has no y0a and no calibration" in result.output, result.output
+    assert not (tmp_path / "runs").exists()  # not even the fit
+
+
+def test_undetermined_wlf_constants_are_flagged(tmp_path, rng):
+    (tmp_path / "dma.csv").write_text(synthetic_dma(rng, C1=40.0, C2=290.0, temperatures=(15, 20, 25)))
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump({"dma": {"table": "dma.csv", "degree": 3}}))
+    run = api.compare_exp(tmp_path / "m.yaml", runs_root=tmp_path / "runs")
+    warning = next(w for w in run.warnings if w["bound"] == "wlf_undetermined")
+    assert "only C1/C2" in warning["message"]
+    assert run.result["degree_sensitivity"]["degrees"] == [2, 4]
+
+
+def test_a_storage_only_fit_says_its_loss_factor_is_not_collapsed(tmp_path):
+    run = api.compare_exp(CONFIGS / "materials" / "peg.yaml", runs_root=tmp_path / "runs")
+    assert any(w["bound"] == "loss_not_collapsed" for w in run.warnings)
+    master = yaml.safe_load((run.run_dir / "master.yaml").read_text())
+    assert master["fit_on"] == ["storage"]
+
+
+def test_measured_values_come_back_as_written(tmp_path):
+    predictions = api.compare_exp(setup(tmp_path), runs_root=tmp_path / "runs", jobs=1).table("predictions")
+    assert list(predictions["V_exp_um_s"]) == [220.0, 380.0]
+    assert list(predictions["y0a_um"]) == [12.0, 19.0]
+

@@ -189,3 +189,14 @@ def test_phrozen_master_gives_the_generating_curve_at_the_actuation_frequencies(
         assert not outside
         assert E == pytest.approx(anchor * E_true(f), rel=0.01)
         assert gamma == pytest.approx(g0 + g1 * math.exp(-0.5 * ((x - x_p) / s) ** 2), rel=0.02)
+
+
+def test_a_copy_with_another_frequency_rederives_the_material(tmp_path):
+    """Regression test for issue #7's review: model_copy kept the E derived at the old frequency."""
+    raw = copy.deepcopy(CHEAP)
+    raw["material"] = {"from": str(MASTER)}
+    case = load_case(raw, Bar2DCase).points[0].case
+    moved = case.model_copy(update={"actuation": case.actuation.model_copy(update={"frequency": 100.0})})
+    assert moved.material.youngs_modulus == pytest.approx(master().at(100.0)[0], rel=1e-11)
+    assert case.material.youngs_modulus == pytest.approx(master().at(1000.0)[0], rel=1e-11)
+

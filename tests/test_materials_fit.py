@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from afms_cli.errors import SolverError
+from afms_cli.physics.drag import reynolds_number
 from afms_cli.physics.viscoelastic import (
     kelvin_voigt_viscosity,
     master_curve_at,
     reduced_log_frequency,
-    reynolds_number,
     wlf_log_shift,
 )
 from afms_cli.solvers.materials import MasterCurveFit, fit_master_curves, iet_factor
@@ -192,21 +192,21 @@ def test_fit_converges_with_degree_on_a_physically_shaped_master_curve(material)
 def test_iet_factor_rescales_the_lowest_frequency_to_the_iet_modulus():
     x = np.linspace(-2.0, 6.0, 9)
     curve = {"log10_f_Hz": x, "E_Pa": 50e6 * 10.0 ** (0.1 * (x + 2.0)), "loss_factor": np.full(x.size, 0.1)}
-    factor, anchor = iet_factor(curve, 100e6)
+    factor, anchor = iet_factor(curve, 100e6, 1e-2)
     assert factor == pytest.approx(2.0, rel=EXACT_RTOL) and anchor == pytest.approx(1e-2, rel=EXACT_RTOL)
     factor, anchor = iet_factor(curve, 100e6, frequency_Hz=1e2)
     assert anchor == 1e2 and factor == pytest.approx(100e6 / (50e6 * 10.0 ** 0.4), rel=1e-10)
     with pytest.raises(ValueError, match="outside the master curve"):
         iet_factor(curve, 100e6, frequency_Hz=1e7)
     with pytest.raises(ValueError, match="IET modulus"):
-        iet_factor(curve, -1.0)
+        iet_factor(curve, -1.0, 1.0)
 
 
 def test_iet_factor_of_a_fit_anchors_its_curve():
     T, f, E, loss = dma_sweeps(PHROZEN, polynomial_storage, polynomial_loss, np.random.default_rng(SEED))
     fit = fit_master_curves(T, f, E, loss)
     assert isinstance(fit, MasterCurveFit)
-    factor, anchor = iet_factor(fit, 100e6)
+    factor, anchor = iet_factor(fit, 100e6, 10.0 ** fit.log10_f_range[0])
     assert math.log10(anchor) == pytest.approx(fit.log10_f_range[0])
     assert factor * fit.curve()["E_Pa"][0] == pytest.approx(100e6, rel=1e-10)
 

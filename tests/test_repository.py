@@ -97,3 +97,29 @@ def test_imports_point_downward(layer):
             if top == "afms_cli" and name != "afms_cli":
                 assert any(name.startswith(prefix) for prefix in allowed_internal), f"{path.name} imports {name}"
             assert top not in forbidden, f"{path.name} imports {name}"
+
+
+def test_the_code_digest_covers_every_module_that_computes_results():
+    """Regression test for issue #7's review: compare_exp.py was missing, so a changed IET anchor was answered
+    from the run store. Every runner, and every module a runner reads its inputs with, is in the digest."""
+    import fnmatch
+
+    from afms_cli.provenance import RESULT_MODULES
+
+    def covered(relative: str) -> bool:
+        return any(fnmatch.fnmatch(relative, pattern) for pattern in RESULT_MODULES)
+
+    for entry in SOLVERS.values():
+        for attribute in ("runner", "solve_point", "case_model", "plan_block", "solve_block"):
+            target = getattr(entry, attribute)
+            if target:
+                module = target.partition(":")[0].removeprefix("afms_cli.").replace(".", "/") + ".py"
+                assert covered(module), f"{entry.name}.{attribute}: {module} is not in provenance.RESULT_MODULES"
+    package = REPO / "afms_cli"
+    for path in package.glob("*.py"):
+        if not covered(path.name):
+            continue
+        for name in imports_of(path):
+            module = name.removeprefix("afms_cli.") + ".py"
+            if name.startswith("afms_cli.") and (package / module).is_file() and module not in ("errors.py", "provenance.py"):
+                assert covered(module), f"{path.name} imports {name}, which is not in provenance.RESULT_MODULES"

@@ -14,7 +14,7 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import Discriminator, Field, Tag, model_validator
 
 from afms_cli.cases.k_formula import KFormula
-from afms_cli.cases.materials import MasterSource, with_master_values
+from afms_cli.cases.materials import MasterSource, RederivesMaterial, with_master_values
 from afms_cli.cases.models import PrescribedHeadMotion, Section
 from afms_cli.cases.quantities import (
     Density,
@@ -297,7 +297,7 @@ class Bar2DOutputs(Section):
     centreline_instants: int = Field(4, ge=1, le=64, title="instants of the last period in the centreline table")
 
 
-class Bar2DCase(Section):
+class Bar2DCase(RederivesMaterial, Section):
     """Case of `afms bar2d`: the 2D bar-joint swimmer with corrected RFT (Chapter 4)."""
 
     title: str | None = None

@@ -151,6 +151,9 @@ class CompareExpFile(Section):
             raise ValueError("models: missing (required): the models that predict the experiments")
         if self.models and self.experiments is None:
             raise ValueError("models need 'experiments' to predict")
+        if self.models and self.models[0].swimmers is not None:
+            raise ValueError("models[0].swimmers: the first model is the primary one (its deviations head the results) "
+                             "and predicts every row; restrict a later model, or list this one second")
         names = [model.name for model in self.models]
         if len(set(names)) != len(names):
             raise ValueError("models: names must be distinct")

@@ -97,6 +97,7 @@ class MasterCurve(Section):
     loss_factor: list[number(gt=0.0)] = Field(min_length=2, title="loss factor gamma = tan delta")
     iet: IetAnchor | None = Field(None, title="the IET anchor of E, if any")
     residual_rms: dict[str, number(ge=0.0)] | None = Field(None, title="collapse residual, decades of log10")
+    fit_on: list[Literal["storage", "loss"]] | None = Field(None, title="the curves C1 and C2 were fitted on")
     source: str | None = Field(None, title="where the curve came from")
 
     @model_validator(mode="after")
@@ -142,6 +143,21 @@ class MasterSource(Section):
             for key in DERIVED_KEYS:
                 data.pop(key, None)
         return data
+
+
+class RederivesMaterial:
+    """Mixin of the case models whose material may come from a master curve (Beam1DCase, Bar2DCase).
+
+    The case's validator writes E and the damping derived at its frequency into the validated case; a
+    `model_copy(update=...)` would keep them though the update may change the frequency, so a copy of a
+    master-curve case is validated again from its normalised form (which re-derives them).
+    """
+
+    def model_copy(self, *, update=None, deep: bool = False):
+        copied = super().model_copy(update=update, deep=deep)
+        if update and getattr(self.material, "master", None) is not None:
+            return type(self).model_validate(copied.model_dump(mode="json", exclude_none=True))
+        return copied
 
 
 def evaluation_frequency(material, actuation_frequency: float | None, where: str = "material.at") -> float:

@@ -11,7 +11,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, Discriminator, Field, Tag, field_validator, model_validator
 
-from afms_cli.cases.materials import MasterSource, with_master_values
+from afms_cli.cases.materials import MasterSource, RederivesMaterial, with_master_values
 from afms_cli.cases.presets import HEAD_RESPONSE_PRESETS
 from afms_cli.cases.quantities import (
     AngleAmplitude,
@@ -266,7 +266,7 @@ class HeadCase(Section):
         return self
 
 
-class Beam1DCase(Section):
+class Beam1DCase(RederivesMaterial, Section):
     """Case of `afms beam1d`: a swimmer with a 1D flagellum (Chapter 3), or its dimensionless groups."""
 
     title: str | None = None

@@ -52,3 +52,25 @@ def sphere_drag_coefficient(viscosity, radius):
     float, N s / m
     """
     return 6.0 * np.pi * viscosity * radius
+
+
+def reynolds_number(density, speed, length, viscosity):
+    """Reynolds number Re = rho U L / mu, the bound of every resistive-force model (Sec 3.4, 5.1, 5.5).
+
+    afms's swimming Reynolds number takes the swimming speed and the flagellum length L (beam1d, bar2d and
+    compare-exp alike); the head's oscillation Reynolds number takes 2 pi f y0a and the head diameter 2 R_H
+    (as Eq 4.28 takes 2 R_H). Sec 5.1 keeps Re in 0.009-0.09 for the 1-2 mm swimmers.
+
+    Parameters
+    ----------
+    density : float or ndarray, kg/m^3
+    speed : float or ndarray, m/s
+    length : float or ndarray, m
+    viscosity : float or ndarray, Pa s
+        Dynamic viscosity mu.
+
+    Returns
+    -------
+    Re : float or ndarray, dimensionless
+    """
+    return np.asarray(density) * np.asarray(speed) * np.asarray(length) / np.asarray(viscosity)

@@ -176,21 +176,3 @@ def master_curve_at(log10_f_table, E_table, loss_table, frequency_Hz):
     if frequency.ndim == 0:
         return float(E_out), float(loss_out), bool(flag)
     return E_out, loss_out, flag
-
-
-def reynolds_number(density, speed, length, viscosity):
-    """Reynolds number Re = rho U L / mu (Sec 5.1: the testing fluid keeps Re in 0.009-0.09).
-
-    Parameters
-    ----------
-    density : float or ndarray, kg/m^3
-    speed : float or ndarray, m/s
-    length : float or ndarray, m
-    viscosity : float or ndarray, Pa s
-        Dynamic viscosity mu.
-
-    Returns
-    -------
-    Re : float or ndarray, dimensionless
-    """
-    return np.asarray(density) * np.asarray(speed) * np.asarray(length) / np.asarray(viscosity)

@@ -818,7 +818,9 @@ def validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) ->
     if slenderness > SLENDERNESS_BOUND * (1 + 1e-9):
         warnings.append(ValidityWarning("rft_slenderness", f"W_y0/L = {slenderness:.3g} exceeds {SLENDERNESS_BOUND}: "
                                         "slender-body drag (Eq 3.20/3.21, 4.12/4.20) assumes a slender flagellum"))
-    reynolds = fluid.density * motion.V_ave * fl.length / fluid.viscosity
+    from afms_cli.physics.drag import reynolds_number
+
+    reynolds = float(reynolds_number(fluid.density, motion.V_ave, fl.length, fluid.viscosity))
     if reynolds > REYNOLDS_BOUND:
         warnings.append(ValidityWarning("reynolds", f"swimming Reynolds number rho0 V L / mu = {reynolds:.3g} exceeds "
                                         f"{REYNOLDS_BOUND}: RFT assumes Stokes flow"))

@@ -26,7 +26,7 @@ from afms_cli.cases.models import Beam1DCase, HeadCoefficients
 from afms_cli.cases.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
 from afms_cli.errors import SolverError
 from afms_cli.physics import cantilever, cauchy_euler, galerkin, propulsion, taper, uniform
-from afms_cli.physics.drag import rft_drag_coefficients, sphere_drag_coefficient
+from afms_cli.physics.drag import reynolds_number, rft_drag_coefficients, sphere_drag_coefficient
 from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case, acoustic_pressure
 from afms_cli.solvers.peaks import locate_peaks
 
@@ -407,7 +407,7 @@ def _validity(case: Beam1DCase, problem: BeamProblem, frequencies: np.ndarray, v
         warnings.append(ValidityWarning(
             "rft_slenderness", f"d_s/L = {slenderness:.3g} exceeds {SLENDERNESS_BOUND}: RFT drag (Eq 3.20-3.21) "
             "assumes a slender flagellum (Sec 3.4, 3.6)"))
-    reynolds = fluid.density * float(np.max(np.abs(values["velocity"]))) * flag.length / fluid.viscosity
+    reynolds = float(reynolds_number(fluid.density, np.max(np.abs(values["velocity"])), flag.length, fluid.viscosity))
     if reynolds > REYNOLDS_BOUND:
         warnings.append(ValidityWarning(
             "reynolds", f"swimming Reynolds number rho0 v L / mu = {reynolds:.3g} exceeds {REYNOLDS_BOUND}: "

@@ -4,8 +4,9 @@ Nothing here is scaled: the models are beam1d and bar2d, each dimensionless insi
 (afms_cli.solvers.beam1d, afms_cli.solvers.bar2d); this module hands them SI cases and compares SI
 velocities. The head amplitude of a row without one comes from a straight line through measured
 (voltage, amplitude) points (Fig 5-13); the deviation of a model is V_model / V_measured - 1; the
-swimmer's Reynolds number is rho V (L + 2 R_H) / mu with its swimming speed and whole length (Sec 5.5),
-and the head's oscillation Reynolds number is rho (2 pi f y0a) (2 R_H) / mu.
+swimming Reynolds number is rho V L / mu with the measured speed (the model's without one) and the
+flagellum length L, as beam1d and bar2d compute theirs (Sec 5.5), and the head's oscillation Reynolds
+number is rho (2 pi f y0a) (2 R_H) / mu (physics.drag.reynolds_number).
 """
 
 from __future__ import annotations
@@ -16,9 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from afms_cli.errors import SolverError
-from afms_cli.physics.viscoelastic import reynolds_number
+from afms_cli.physics.drag import reynolds_number
 
-#: The summary keys of each model's velocity (um/s) and the case paths of the row's amplitude.
+#: The summary key of each model's velocity (um/s).
 VELOCITY_KEY = {"beam1d": "v_um_s", "bar2d": "V_ave_um_s"}
 
 
@@ -122,12 +123,12 @@ def swimmer_reynolds(case, speed: float, amplitude: float, frequency: float) -> 
         Head amplitude y0a.
     frequency : float, Hz
     """
-    fluid = case.fluid
+    fluid, length = case.fluid, case.flagellum.length
     radius = getattr(case.head, "radius", None) or 0.0
-    length = case.flagellum.length + 2.0 * radius
     swimming = float(reynolds_number(fluid.density, abs(speed), length, fluid.viscosity))
-    oscillation = float(reynolds_number(fluid.density, 2.0 * math.pi * frequency * amplitude,
-                                        2.0 * radius if radius > 0 else length, fluid.viscosity))
+    # a headless flagellum's driven end: its root width (diameter) stands in for the head
+    size = 2.0 * radius if radius > 0 else (getattr(case.flagellum, "width", None) or case.flagellum.root_diameter)
+    oscillation = float(reynolds_number(fluid.density, 2.0 * math.pi * frequency * amplitude, size, fluid.viscosity))
     return swimming, oscillation
 
 

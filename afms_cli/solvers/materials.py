@@ -530,7 +530,7 @@ def fit_master_curves(temperature_C, frequency_Hz, storage_modulus_Pa, tan_delta
         standardisation=(float(stage3.centre), float(stage3.half_width)))
 
 
-def iet_factor(fit_or_curve, modulus_Pa: float, frequency_Hz: float | None = None) -> tuple[float, float]:
+def iet_factor(fit_or_curve, modulus_Pa: float, frequency_Hz: float) -> tuple[float, float]:
     """Factor that rescales the E master curve so that it equals the IET modulus at the anchor frequency (Sec 5.4).
 
     The DMA's absolute modulus is inaccurate but its phase is accurate, so the whole E master curve is
@@ -543,9 +543,10 @@ def iet_factor(fit_or_curve, modulus_Pa: float, frequency_Hz: float | None = Non
         it is evaluated with ``physics.viscoelastic.master_curve_at``.
     modulus_Pa : float, Pa
         The IET modulus, > 0.
-    frequency_Hz : float, optional, Hz
-        Anchor frequency on the curve's reduced-frequency range; default the lowest reduced frequency of
-        the curve (the thesis's "equivalent to the lowest frequency").
+    frequency_Hz : float, Hz
+        Anchor frequency, inside the curve's reduced-frequency range. afms's default (chosen by the
+        runner, afms_cli.compare_exp) reads the thesis's "equivalent to the lowest frequency" as the DMA
+        sweep's lowest frequency at T0: the room-temperature measurement that IET is compared with.
 
     Returns
     -------
@@ -560,7 +561,7 @@ def iet_factor(fit_or_curve, modulus_Pa: float, frequency_Hz: float | None = Non
     if not (np.isfinite(modulus_Pa) and modulus_Pa > 0.0):
         raise ValueError(f"iet_factor: the IET modulus must be finite and > 0 Pa (got {modulus_Pa})")
     log_f = np.asarray(curve["log10_f_Hz"], float)
-    anchor = float(10.0 ** log_f[0]) if frequency_Hz is None else float(frequency_Hz)
+    anchor = float(frequency_Hz)
     if not (np.isfinite(anchor) and anchor > 0.0):
         raise ValueError(f"iet_factor: the anchor frequency must be finite and > 0 Hz (got {frequency_Hz})")
     x = np.log10(anchor)

@@ -209,4 +209,6 @@ iet:
 residual_rms:
   storage: 0.004483059638212465
   loss: 0.008887656178796402
+fit_on:
+- storage
 source: afms compare-exp WLF fit of peg-synthetic-dma.csv (degree 7, fit on storage)

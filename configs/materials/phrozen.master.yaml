@@ -209,5 +209,8 @@ iet:
 residual_rms:
   storage: 0.004547136581070876
   loss: 0.007396636800677645
+fit_on:
+- storage
+- loss
 source: afms compare-exp WLF fit of phrozen-synthetic-dma.csv (degree 7, fit on storage,
   loss)

@@ -6,8 +6,8 @@ materials workflow, and are not measurements. Each is a frequency sweep of 0.1-1
 decade) at the thesis's temperatures, shifted by Eq 5.3 from the master curves below, with seeded noise
 (1 % on E, 2 % on tan delta).
 
-    Phrozen (Sec 5.4): C1 = 40, C2 = 290, T0 = 25 C, T = -10 ... 35 C every 5 C; the IET modulus 100 MPa is
-    the master curve's E at its lowest reduced frequency (its level comes from the anchor, not from here).
+    Phrozen (Sec 5.4): C1 = 40, C2 = 290, T0 = 25 C, T = -10 ... 35 C every 5 C; the IET modulus 100 MPa
+    anchors E at the lowest DMA frequency at T0 (afms's reading; the level comes from the anchor, not from here).
     PEG (Sec 5.4): C1 = 10, C2 = 60, T0 = 25 C, T = 5 ... 25 C every 5 C; IET 20 MPa likewise.
 
 The shape: log10 E(x) = a + b (1 + tanh((x - x_t) / w)) / 2 and tan delta(x) = g0 + g1 exp(-((x - x_p) / s)^2 / 2),
