@@ -3,7 +3,8 @@
 Times, median of REPEATS: the WLF fit of the synthetic Phrozen DMA table (130 points, 10 temperatures) at
 degrees 4 and 7 with the evaluations it takes; one beam1d and one bar2d prediction (solvers.compare_exp.predict,
 the Table 5-1 swimmers at 26 um, bar2d with its head force solved for the amplitude); and whole cold runs
-(no run store hit) of configs/fig3-30.yaml (10 predictions + 62 curve points, beam1d) at 1 and 2 workers.
+(no run store hit) of configs/fig3-30.yaml (10 predictions + 62 curve points, beam1d: always in-process) and
+configs/chapter5-L1.yaml (5 bar2d predictions with their head forces solved) at 1 and 2 workers.
 Run: python benchmarks/bench_compare_exp.py
 """
 
@@ -55,14 +56,16 @@ def main() -> None:
         median, low, high, answer = timed(lambda: predict(command, task.case_json))
         print(f"one {command} prediction at 26 um{' (K = 3, the fit file K_start)' if command == 'bar2d' else ''}: {median:.3f} s (median of {REPEATS}; {low:.3f}-{high:.3f}), "
               f"V = {answer['V_um_s']:.1f} um/s")
-    for jobs in (1, 2):
-        def cold():
-            with tempfile.TemporaryDirectory() as runs:
-                run = api.compare_exp(CONFIGS / "fig3-30.yaml", runs_root=runs, jobs=jobs)
-                return len(run.table("predictions")), len(run.table("curves"))
-        median, low, high, (rows, curve_points) = timed(cold)
-        print(f"fig3-30.yaml cold, {jobs} worker(s): {median:.2f} s (median of {REPEATS}; {low:.2f}-{high:.2f}), "
-              f"{rows} predictions + {curve_points} curve points, plots included")
+    for name in ("fig3-30", "chapter5-L1"):
+        for jobs in (1, 2):
+            def cold():
+                with tempfile.TemporaryDirectory() as runs:
+                    run = api.compare_exp(CONFIGS / f"{name}.yaml", runs_root=runs, jobs=jobs)
+                    curves = len(run.table("curves")) if (run.run_dir / "curves.parquet").is_file() else 0
+                    return len(run.table("predictions")), curves
+            median, low, high, (rows, curve_points) = timed(cold)
+            print(f"{name}.yaml cold, {jobs} worker(s): {median:.2f} s (median of {REPEATS}; {low:.2f}-{high:.2f}), "
+                  f"{rows} predictions + {curve_points} curve points, plots included")
 
 
 if __name__ == "__main__":
