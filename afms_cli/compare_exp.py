@@ -521,7 +521,6 @@ def _solve_task(task: Task, command: str) -> dict:
 
 def _compare(loaded: LoadedCompare, jobs: int, progress) -> dict:
     """Every model at every row and along its curves; deviations, Reynolds numbers, warnings."""
-    import numpy as np
 
     from afms_cli.cases.load import _validate
     from afms_cli.solvers.compare_exp import deviation_statistics, model_case_class, relative_deviation, swimmer_reynolds

@@ -76,7 +76,7 @@ def main() -> None:
     L1 = api.compare_exp(CONFIGS / "chapter5-L1.yaml")
     rows = L1.result["rows"]
     row("Sec 5.5: L1 at 100 Hz, 50-250 Vpp (K = 94), um/s", "measured only in Fig 5-17",
-        ", ".join(f"{next(iter(r['V_model_um_s'].values())):.0f}" for r in rows) + f" at y0a = "
+        ", ".join(f"{next(iter(r['V_model_um_s'].values())):.0f}" for r in rows) + " at y0a = "
         + ", ".join(f"{r['y0a_um']:.0f}" for r in rows) + " um",
         f"assumed dimensions, synthetic DMA; max swimming Re {L1.result['max_Re_swimming']:.2g}, head "
         f"oscillation Re {L1.result['max_Re_oscillation']:.2g}")

@@ -31,7 +31,7 @@ def invoke(app, *args):
     return CliRunner().invoke(app, [str(a) for a in args])
 
 
-def setup(tmp_path, rows: str = ROWS, models=None, **extra) -> "Path":
+def setup(tmp_path, rows: str = ROWS, models=None, **extra):
     (tmp_path / "rows.csv").write_text(rows)
     spec = {"experiments": {"table": "rows.csv"},
             "models": models or [{"name": "beam", "command": "beam1d", "case": copy.deepcopy(SEC39_SWIMMER)}],

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, Discriminator, Field, Tag, field_validator, model_validator
+from pydantic import Discriminator, Field, Tag, field_validator, model_validator
 
 from afms_cli.cases.materials import MasterSource, RederivesMaterial, with_master_values
 from afms_cli.cases.presets import HEAD_RESPONSE_PRESETS
