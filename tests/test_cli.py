@@ -45,11 +45,8 @@ def test_help_lists_the_seven_commands(runner, app):
     assert set(SOLVERS) == set(DESIGN_CARD_COMMANDS)
 
 
-@pytest.mark.parametrize("name", [n for n in DESIGN_CARD_COMMANDS if not SOLVERS[n].built])
-def test_commands_not_built_say_so_and_exit_2(runner, app, name):
-    result = invoke(runner, app, name, "anything.yaml")
-    assert result.exit_code == 2
-    assert "not built yet" in result.output
+def test_every_design_card_command_is_built():
+    assert all(SOLVERS[name].built for name in DESIGN_CARD_COMMANDS)
 
 
 def test_beam1d_runs_then_answers_from_the_store(runner, app, tmp_path, initial_case):
@@ -77,7 +74,7 @@ def test_beam1d_runs_then_answers_from_the_store(runner, app, tmp_path, initial_
 def test_normalised_case_yaml_reruns_into_the_same_folder(runner, app, tmp_path):
     """case.yaml of a run is itself a case file whose key is the run's key (normalisation is idempotent)."""
     runs = tmp_path / "runs"
-    first = json.loads(invoke(runner, app, "beam1d", CONFIGS / "fig3-30.yaml", "--json", "--runs", runs).stdout)
+    first = json.loads(invoke(runner, app, "beam1d", CONFIGS / "fig3-30-model.yaml", "--json", "--runs", runs).stdout)
     again = json.loads(invoke(runner, app, "beam1d", os.path.join(first["run_dir"], "case.yaml"), "--json",
                               "--runs", runs).stdout)
     assert again["cached"] is True and again["case_hash"] == first["case_hash"]

@@ -19,12 +19,20 @@ def make_targets():
 
 def test_every_case_file_is_run_by_a_make_target():
     listed = {path for _, path in make_targets()}
-    shipped = {str(path.relative_to(REPO)) for path in [*CONFIGS.glob("*.yaml"), *(CONFIGS / "fsi").glob("*.yaml")]}
+    materials = [path for path in (CONFIGS / "materials").glob("*.yaml") if not path.name.endswith(".master.yaml")]
+    shipped = {str(path.relative_to(REPO)) for path in [*CONFIGS.glob("*.yaml"), *(CONFIGS / "fsi").glob("*.yaml"),
+                                                        *materials]}
     assert shipped == listed
 
 
 @pytest.mark.parametrize("command, path", make_targets())
 def test_every_case_file_validates(command, path):
+    if command == "compare-exp":
+        from afms_cli.compare_exp import load_compare
+
+        loaded = load_compare(REPO / path, run_fits=False)  # validates the fit files without solving them
+        assert loaded.dma is not None or loaded.tasks
+        return
     if command == "steer":
         from afms_cli.steer import load_steer
 
@@ -48,13 +56,26 @@ def test_every_case_file_validates(command, path):
     assert loaded.points
 
 
+#: The swimmer cases other files refer to (configs/swimmers/), and the command each one is a case of.
+SWIMMERS = {"sec3-9-kaynak": "beam1d", "kaynak-bar2d": "bar2d", "L1": "bar2d"}
+
+
+def test_every_swimmer_case_validates():
+    assert {path.stem for path in (CONFIGS / "swimmers").glob("*.yaml")} == set(SWIMMERS)
+    for name, command in SWIMMERS.items():
+        entry = SOLVERS[command]
+        assert load_case(CONFIGS / "swimmers" / f"{name}.yaml", entry.load("case_model")).points
+
+
 #: What each layer may import from afms_cli (prefixes) and which third-party packages it must not.
 LAYERS = {
     "afms_cli/physics": ({"afms_cli.physics"}, {"pandas", "matplotlib", "pyarrow", "yaml", "typer", "pydantic"}),
     "afms_cli/solvers": ({"afms_cli.physics", "afms_cli.solvers", "afms_cli.cases", "afms_cli.errors"},
                          {"pandas", "matplotlib", "pyarrow", "typer"}),
     "afms_cli/plots": ({"afms_cli.plots", "afms_cli.store"}, {"scipy", "typer"}),
-    "afms_cli/cases": ({"afms_cli.cases", "afms_cli.units", "afms_cli.errors"}, {"pandas", "matplotlib", "scipy"}),
+    # cases may call physics kernels (a master curve's E at a case's frequency, Sec 5.2), never solvers
+    "afms_cli/cases": ({"afms_cli.cases", "afms_cli.units", "afms_cli.errors", "afms_cli.physics"},
+                       {"pandas", "matplotlib", "scipy"}),
 }
 
 
@@ -76,3 +97,29 @@ def test_imports_point_downward(layer):
             if top == "afms_cli" and name != "afms_cli":
                 assert any(name.startswith(prefix) for prefix in allowed_internal), f"{path.name} imports {name}"
             assert top not in forbidden, f"{path.name} imports {name}"
+
+
+def test_the_code_digest_covers_every_module_that_computes_results():
+    """Regression test for issue #7's review: compare_exp.py was missing, so a changed IET anchor was answered
+    from the run store. Every runner, and every module a runner reads its inputs with, is in the digest."""
+    import fnmatch
+
+    from afms_cli.provenance import RESULT_MODULES
+
+    def covered(relative: str) -> bool:
+        return any(fnmatch.fnmatch(relative, pattern) for pattern in RESULT_MODULES)
+
+    for entry in SOLVERS.values():
+        for attribute in ("runner", "solve_point", "case_model", "plan_block", "solve_block"):
+            target = getattr(entry, attribute)
+            if target:
+                module = target.partition(":")[0].removeprefix("afms_cli.").replace(".", "/") + ".py"
+                assert covered(module), f"{entry.name}.{attribute}: {module} is not in provenance.RESULT_MODULES"
+    package = REPO / "afms_cli"
+    for path in package.glob("*.py"):
+        if not covered(path.name):
+            continue
+        for name in imports_of(path):
+            module = name.removeprefix("afms_cli.") + ".py"
+            if name.startswith("afms_cli.") and (package / module).is_file() and module not in ("errors.py", "provenance.py"):
+                assert covered(module), f"{path.name} imports {name}, which is not in provenance.RESULT_MODULES"
