@@ -63,8 +63,8 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
     except KeyboardInterrupt:
         if command == "sweep":
             _stderr("interrupted; the finished chunks are stored: run the same command again to resume")
-        elif command == "fitk":
-            _stderr("interrupted; the cases fitted so far are kept: run the same command again to resume")
+        elif command in ("fitk", "compare-exp"):
+            _stderr("interrupted; the solves finished so far are kept: run the same command again to resume")
         else:
             _stderr("interrupted; nothing was written")
         return EXIT_INTERRUPTED

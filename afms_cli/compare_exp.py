@@ -8,7 +8,8 @@ measured one, else the calibration's at the row's voltage), validated before any
 
 The run key covers the normalised file without its title, the parsed content of every CSV (not the file
 names), each model's normalised case and resolved K. The predictions and model curves are solved in
-parallel (joblib, loky processes). The run folder (written atomically) holds compare.yaml,
+parallel (joblib, loky processes), each answer kept in runs/compare-exp/.partial-<key>/ as it arrives (an
+interrupted run resumes). The run folder (written atomically) holds compare.yaml,
 predictions.parquet, curves.parquet, calibration.parquet, calibration_points.parquet, and for a materials
 fit master_curve.parquet, dma_points.parquet, shift_factors.parquet, material_at.parquet and master.yaml
 (a master-curve file that beam1d and bar2d cases use as `material: {from: .../master.yaml}`), summary.json
@@ -20,6 +21,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import math
+import shutil
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -388,15 +390,24 @@ def run_compare_exp(source: str | Path | dict, *, runs_root: str | Path = "runs"
         texts[MASTER_FILE] = material["master_text"]
         warnings += material["warnings"]
     if loaded.tasks:
-        comparison = _compare(loaded, jobs, progress)
+        partial = store.root / "compare-exp" / f".partial-{key}"  # each model solve, kept until the run is committed
+        if force:
+            shutil.rmtree(partial, ignore_errors=True)
+        try:
+            comparison = _compare(loaded, jobs, progress, partial)
+        except (SolverError, CaseError):  # a run that cannot succeed leaves nothing behind (an interrupt keeps it)
+            shutil.rmtree(partial, ignore_errors=True)
+            raise
         result.update(comparison["result"])
         tables.update(comparison["tables"])
         warnings += comparison["warnings"]
     summary = {**summary_header("compare-exp", key, source), "warnings": warnings, "tables": sorted(tables),
                "result": result}
     normalised = {"title": loaded.spec.title, **loaded.identity}
-    return write_run(store, "compare-exp", key, normalised, tables, summary, progress, force,
-                     case_file="compare.yaml", texts=texts)
+    written = write_run(store, "compare-exp", key, normalised, tables, summary, progress, force,
+                        case_file="compare.yaml", texts=texts)
+    shutil.rmtree(store.root / "compare-exp" / f".partial-{key}", ignore_errors=True)
+    return written
 
 
 def _materials(loaded: LoadedCompare) -> dict:
@@ -519,7 +530,7 @@ def _solve_task(task: Task, command: str) -> dict:
     return predict(command, task.case_json)
 
 
-def _compare(loaded: LoadedCompare, jobs: int, progress) -> dict:
+def _compare(loaded: LoadedCompare, jobs: int, progress, partial: Path | None = None) -> dict:
     """Every model at every row and along its curves; deviations, Reynolds numbers, warnings."""
 
     from afms_cli.cases.load import _validate
@@ -528,7 +539,7 @@ def _compare(loaded: LoadedCompare, jobs: int, progress) -> dict:
     spec, tasks, models = loaded.spec, loaded.tasks, loaded.models
     progress(f"compare-exp: {sum(t.kind == 'row' for t in tasks)} predictions and {sum(t.kind == 'curve' for t in tasks)} "
              f"curve points on {min(jobs, len(tasks))} worker(s)")
-    answers = _run_tasks(tasks, models, jobs)
+    answers = _run_tasks(tasks, models, jobs, partial, progress)
     rows_by_label = {row.label: row for row in loaded.rows}
     predictions, curves, seen_warnings = [], [], {}
     for task, answer in zip(tasks, answers):
@@ -617,18 +628,16 @@ def _columns(records: list[dict]) -> dict:
     return {key: table_column([record[key] for record in records]) for key in records[0]}
 
 
-def _run_tasks(tasks: list[Task], models: list[ModelBase], jobs: int) -> list[dict]:
-    """predict() over the tasks (joblib loky when jobs > 1); a failure names the row or curve and the model."""
+def _run_tasks(tasks: list[Task], models: list[ModelBase], jobs: int, partial: Path | None = None,
+               progress: Callable[[str], None] = quiet) -> list[dict]:
+    """predict() over the tasks (joblib loky when jobs > 1; each answer kept in `partial`, so an interrupted
+    run resumes); a failure names the row or curve and the model."""
+    from afms_cli.runs import resumable_map
+
     commands = [models[task.model].command for task in tasks]
     if all(command == "beam1d" for command in commands):
         jobs = 1  # a beam1d solve takes ~7 ms, less than starting workers (BENCHMARKS.md)
-    if jobs > 1 and len(tasks) > 1:
-        from joblib import Parallel, delayed
-
-        outcomes = Parallel(n_jobs=min(jobs, len(tasks)), backend="loky")(
-            delayed(_guarded)(task, command) for task, command in zip(tasks, commands))
-    else:
-        outcomes = [_guarded(task, command) for task, command in zip(tasks, commands)]
+    outcomes = resumable_map(_guarded, list(zip(tasks, commands)), jobs, partial, progress, "compare-exp: model solves")
     for task, outcome in zip(tasks, outcomes):
         if isinstance(outcome, str):
             model = models[task.model]

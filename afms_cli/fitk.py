@@ -24,8 +24,8 @@ from pathlib import Path
 from typing import Any, Callable
 
 from afms_cli.errors import CaseError, SolverError
-from afms_cli.runs import RunResult, quiet, summary_header, table_column, write_run
-from afms_cli.store import RunStore, atomic_write_bytes, case_key
+from afms_cli.runs import RunResult, quiet, resumable_map, summary_header, table_column, write_run
+from afms_cli.store import RunStore, case_key
 
 #: The K-formula file a fit writes into its run folder.
 REGRESSION_FILE = "regression.yaml"
@@ -361,7 +361,7 @@ def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], p
                   None if row.trajectory is None else (row.trajectory.t, row.trajectory.r)) for row in loaded.rows]
     if arguments:
         progress(f"fitk: fitting K for {len(arguments)} FSI case(s) on {min(jobs, len(arguments))} worker(s)")
-    answers = _fit_rows(arguments, jobs, partial, progress)
+    answers = resumable_map(fit_row, arguments, jobs, partial, progress, "fitk: FSI cases")
     for row, answer in zip(loaded.rows, answers):
         answer["case"] = row.label
         progress(f"fitk: {row.label}: K = {answer['K']:.6g} ({answer['solves']} solves), V = "
@@ -385,43 +385,6 @@ def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], p
     tables = _tables(answers, points_table, regressions)
     warnings = _warnings(answers)
     return {"result": result, "tables": tables, "formulas": formulas, "warnings": warnings}
-
-
-def _fit_rows(arguments: list[tuple], jobs: int, partial: Path | None, progress) -> list[dict]:
-    """fit_row over the rows (joblib loky when jobs > 1), keeping each answer in `partial` as it comes."""
-    import pickle
-
-    answers: dict[int, dict] = {}
-    if partial is not None:
-        partial.mkdir(parents=True, exist_ok=True)
-        for i in range(len(arguments)):
-            stored = partial / f"row-{i:05d}.pkl"
-            if stored.is_file():
-                answers[i] = pickle.loads(stored.read_bytes())  # written by this code version (the key)
-        if answers:
-            progress(f"fitk: {len(answers)} of {len(arguments)} case(s) fitted before; resuming")
-    todo = [i for i in range(len(arguments)) if i not in answers]
-
-    def keep(i: int, answer: dict) -> None:
-        answers[i] = answer
-        if partial is not None:
-            atomic_write_bytes(partial / f"row-{i:05d}.pkl", pickle.dumps(answer))
-
-    if jobs > 1 and len(todo) > 1:
-        from joblib import Parallel, delayed
-
-        results = Parallel(n_jobs=min(jobs, len(todo)), backend="loky", return_as="generator")(
-            delayed(_indexed)(i, arguments[i]) for i in todo)
-        for i, answer in results:
-            keep(i, answer)
-    else:
-        for i in todo:
-            keep(i, fit_row(*arguments[i]))
-    return [answers[i] for i in range(len(arguments))]
-
-
-def _indexed(i: int, args: tuple) -> tuple[int, dict]:
-    return i, fit_row(*args)
 
 
 def _warnings(answers: list[dict]) -> list[dict]:

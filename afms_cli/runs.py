@@ -253,6 +253,50 @@ def _assemble_tables(loaded, results, best_point_tables=(), best=None) -> dict[s
     return tables
 
 
+def resumable_map(function: Callable, arguments: list[tuple], jobs: int, partial: Path | None,
+                  progress: Callable[[str], None], what: str) -> list:
+    """function(*arguments[i]) for every i, in order (joblib loky when jobs > 1), each answer kept in `partial`
+    (pickled, atomically) as it arrives; answers already there are not computed again, so an interrupted
+    run resumes. The caller names `partial` by the run key (the code digest is in it) and removes it
+    once the run is committed, or when the run fails for good. `what` names the items in the message.
+    """
+    import pickle
+
+    from afms_cli.store import atomic_write_bytes
+
+    answers: dict[int, Any] = {}
+    if partial is not None:
+        partial.mkdir(parents=True, exist_ok=True)
+        for i in range(len(arguments)):
+            stored = partial / f"row-{i:05d}.pkl"
+            if stored.is_file():
+                answers[i] = pickle.loads(stored.read_bytes())  # written by this code version (the key)
+        if answers:
+            progress(f"{what}: {len(answers)} of {len(arguments)} done before; resuming")
+    todo = [i for i in range(len(arguments)) if i not in answers]
+
+    def keep(i: int, answer) -> None:
+        answers[i] = answer
+        if partial is not None:
+            atomic_write_bytes(partial / f"row-{i:05d}.pkl", pickle.dumps(answer))
+
+    if jobs > 1 and len(todo) > 1:
+        from joblib import Parallel, delayed
+
+        results = Parallel(n_jobs=min(jobs, len(todo)), backend="loky", return_as="generator")(
+            delayed(_indexed)(function, i, arguments[i]) for i in todo)
+        for i, answer in results:
+            keep(i, answer)
+    else:
+        for i in todo:
+            keep(i, function(*arguments[i]))
+    return [answers[i] for i in range(len(arguments))]
+
+
+def _indexed(function: Callable, i: int, arguments: tuple) -> tuple[int, Any]:
+    return i, function(*arguments)
+
+
 def table_column(values: list):
     """A list as a numpy array when it is purely numeric and complete, else as a list (None -> null)."""
     import numpy as np

@@ -352,3 +352,27 @@ def test_measured_values_come_back_as_written(tmp_path):
     assert list(predictions["V_exp_um_s"]) == [220.0, 380.0]
     assert list(predictions["y0a_um"]) == [12.0, 19.0]
 
+
+def test_an_interrupted_comparison_resumes_without_solving_again(tmp_path, monkeypatch):
+    import afms_cli.compare_exp as compare_exp
+
+    real, calls = compare_exp._solve_task, []
+
+    def interrupted(task, command):
+        calls.append(task.label)
+        if task.label == "A19":
+            raise KeyboardInterrupt
+        return real(task, command)
+
+    monkeypatch.setattr(compare_exp, "_solve_task", interrupted)
+    path = setup(tmp_path)
+    with pytest.raises(KeyboardInterrupt):
+        api.compare_exp(path, runs_root=tmp_path / "runs", jobs=1)
+    assert not list((tmp_path / "runs" / "compare-exp").glob("[!.]*"))  # no run folder
+    calls.clear()
+    monkeypatch.setattr(compare_exp, "_solve_task", lambda task, command: calls.append(task.label) or real(task, command))
+    run = api.compare_exp(path, runs_root=tmp_path / "runs", jobs=1)
+    assert calls == ["A19"]  # A12 came from the partial folder
+    assert len(run.result["rows"]) == 2
+    assert not list((tmp_path / "runs" / "compare-exp").glob(".partial-*"))
+

@@ -100,14 +100,16 @@ def _velocity(folder: Path) -> str:
         if len(fsi):
             ax.plot(fsi[x], fsi["V_fsi_um_s"], "s", color="k", mfc="none", ms=7, label="FSI")
         for i, model in enumerate(models, start=1):
-            mine = here[here["model"] == model]
+            mine = here[here["model"] == model].sort_values(x)
+            drawn = False
             if curves is not None:
                 line = curves[(curves["model"] == model) & (curves["f_Hz"] == frequency)
                               & (curves["group"] == f"{swimmer} at {frequency:g} Hz")].sort_values("y0a_um")
-                line_x = line[x] if x in line and line[x].notna().all() else None
-                if line_x is not None and len(line):
-                    ax.plot(line_x, line["V_model_um_s"], "-", color=f"C{i}", lw=1.4)
-            ax.plot(mine[x], mine["V_model_um_s"], "^", color=f"C{i}", ms=5, label=model)
+                if x in line and len(line) and line[x].notna().all():
+                    ax.plot(line[x], line["V_model_um_s"], "-", color=f"C{i}", lw=1.4)
+                    drawn = True
+            # without a curve, the predictions themselves are joined
+            ax.plot(mine[x], mine["V_model_um_s"], "^" if drawn else "^-", color=f"C{i}", ms=5, label=model)
         ax.set(xlabel=label, ylabel="terminal velocity (um/s)", title=f"{swimmer}, {frequency:g} Hz")
         legend_if_labelled(ax, fontsize=8)
     return save(fig, folder, "velocity.png")
