@@ -170,6 +170,10 @@ def _print_compare(result: dict) -> None:
         print(f"  WLF (T0 = {result['reference_temperature_C']:g} C): C1 = {result['C1']:.4g} +- {result['C1_std']:.2g}, "
               f"C2 = {result['C2']:.4g} +- {result['C2_std']:.2g} K; collapse rms {rms['storage']:.3g} (E), "
               f"{rms['loss']:.3g} (tan delta) decades; IET factor {result['iet_factor']:.4g}")
+        sensitivity = result.get("degree_sensitivity") or {}
+        if sensitivity.get("degrees"):
+            print(f"  at degrees {', '.join(map(str, sensitivity['degrees']))}: C1 moves by {sensitivity['C1']:.3g}, "
+                  f"C2 by {sensitivity['C2']:.3g} K (the master curve's shape; not in the standard errors)")
         for item in result.get("material_at", []):
             print(f"  at {item['f_Hz']:g} Hz: E = {item['E_Pa'] / 1e6:.4g} MPa, loss factor {item['loss_factor']:.4g}"
                   + (" (extrapolated)" if item["extrapolated"] else ""))

@@ -40,7 +40,9 @@ def main() -> None:
         result = api.compare_exp(CONFIGS / "materials" / f"{name}.yaml").result
         row(f"Sec 5.4 WLF constants, {name} (T0 = 25 C)", f"C1 = {C1}, C2 = {C2}",
             f"C1 = {result['C1']:.2f} +- {result['C1_std']:.2f}, C2 = {result['C2']:.1f} +- {result['C2_std']:.1f} "
-            f"(collapse rms {result['residual_rms']['storage']:.4f} / {result['residual_rms']['loss']:.4f} decades)",
+            f"(collapse rms {result['residual_rms']['storage']:.4f} / {result['residual_rms']['loss']:.4f} decades; "
+            f"{result['degree_sensitivity']['C1']:.2f} / {result['degree_sensitivity']['C2']:.1f} at degree "
+            f"{' and '.join(map(str, result['degree_sensitivity']['degrees']))})",
             "recovered from SYNTHETIC DMA generated with the thesis's constants (note L)")
         at = ", ".join(f"{item['f_Hz']:g} Hz: E = {item['E_Pa'] / 1e6:.1f} MPa, gamma = {item['loss_factor']:.3f}"
                        for item in result["material_at"])

@@ -376,3 +376,17 @@ def test_an_interrupted_comparison_resumes_without_solving_again(tmp_path, monke
     assert len(run.result["rows"]) == 2
     assert not list((tmp_path / "runs" / "compare-exp").glob(".partial-*"))
 
+
+
+def test_every_plot_is_drawn(tmp_path, rng):
+    """Plots are drawn from the stored tables; a plotting failure would only be a progress message."""
+    rows = "swimmer,f_Hz,Vpp_V,y0a_um,V_ave_um_s,V_fsi_um_s\ns,4600,100,10,150,160\ns,4600,200,16,400,\n"
+    run = api.compare_exp(setup(tmp_path, rows, experiments={"table": "rows.csv", "calibration": {}},
+                                curves={"points": 3}), runs_root=tmp_path / "runs", jobs=1)
+    assert set(run.summary["plots"]) == {"velocity.png", "deviation.png", "calibration.png"}
+    (tmp_path / "dma.csv").write_text(synthetic_dma(rng))
+    (tmp_path / "m.yaml").write_text(yaml.safe_dump({"dma": {"table": "dma.csv", "degree": 3}}))
+    materials = api.compare_exp(tmp_path / "m.yaml", runs_root=tmp_path / "runs")
+    assert materials.summary["plots"] == ["master_curves.png"]
+    for name in run.summary["plots"]:
+        assert (run.run_dir / name).stat().st_size > 10_000
