@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from joblib import Parallel, delayed
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
@@ -31,6 +32,26 @@ def row(quantity: str, published: str, ours: str, note: str = "") -> None:
 
 def percent(values) -> str:
     return ", ".join(f"{100 * v:+.0f} %" for v in values)
+
+
+def _bar2d_velocity(viscosity_Pa_s: float, amplitude_um: float, K: float) -> float:
+    """V (um/s) of Table 5-1's bar-joint swimmer in another fluid, at one head amplitude, K fixed."""
+    import copy
+
+    import yaml
+
+    from afms_cli.cases.bar2d import Bar2DCase
+    from afms_cli.cases.load import load_case
+    from afms_cli.solvers.compare_exp import predict
+
+    raw = yaml.safe_load((CONFIGS / "swimmers" / "kaynak-bar2d.yaml").read_text())
+    raw = copy.deepcopy(raw)
+    raw.pop("title", None)
+    raw["fluid"]["viscosity"] = f"{viscosity_Pa_s} Pa*s"
+    raw["drag"]["K"] = K
+    raw["actuation"]["target_y0a"] = f"{amplitude_um} um"
+    case = load_case(raw, Bar2DCase).points[0].case
+    return predict("bar2d", case.model_dump(mode="json", exclude_none=True))["V_um_s"]
 
 
 def main() -> None:
@@ -68,6 +89,19 @@ def main() -> None:
     if len(bar):
         row("Table 5-1: bar-joint model against the FSI column", "CRFT 'conforms well' to FSI (Sec 5.5)",
             percent(bar["model_vs_fsi"]), "one shared K fitted to the five FSI velocities (afms fitk)")
+
+    # Sec 5.5's choice of 20 Pa s "where the error is the smallest", asked of the bar-joint model with its K held
+    K = table.result["models"][next(name for name, m in table.result["models"].items() if m["command"] == "bar2d")]["K"]
+    viscosities = (2, 5, 10, 20, 50, 100)
+    velocities = Parallel(n_jobs=2)(delayed(_bar2d_velocity)(mu, amplitude, K)
+                                    for mu in viscosities for amplitude, _, _ in TABLE_5_1)
+    errors = []
+    for i, mu in enumerate(viscosities):
+        deviation = np.array(velocities[5 * i:5 * i + 5]) / measured - 1
+        errors.append(f"{mu}: {np.sqrt(np.mean(deviation**2)):.2f}")
+    row("Sec 5.5: the fluid viscosity with the smallest error (Table 5-1)", "20 Pa s (by FSI)",
+        "rms deviation of the bar-joint model from the experiments, K held at " f"{K:.4g}, by mu in Pa s: "
+        + ", ".join(errors), "falls through 20 Pa s: note L")
 
     line = fit_calibration([100.0, 200.0], [0.11e-3, 0.17e-3])
     proportional = fit_calibration([100.0, 200.0], [0.11e-3, 0.17e-3], through_origin=True)
