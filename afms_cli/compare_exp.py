@@ -76,11 +76,6 @@ class LoadedCompare:
     identity: dict = field(default_factory=dict)
 
 
-def _relative(name: str, folder: Path) -> Path:
-    path = Path(name)
-    return path if path.is_absolute() else folder / path
-
-
 def load_compare(source: str | Path | dict, runs_root: str | Path = "runs",
                  progress: Callable[[str], None] = quiet, run_fits: bool = True, jobs: int = 2) -> LoadedCompare:
     """Validate a compare-exp file and everything it refers to, and build every model case.
@@ -121,8 +116,8 @@ def _load(raw: dict, folder: Path, runs_root, progress, run_fits: bool, jobs: in
     from pydantic import ValidationError
 
     from afms_cli.cases.compare_exp import CompareExpFile
-    from afms_cli.cases.load import format_validation_error
-    from afms_cli.experiments import check_source, read_dma, read_experiments
+    from afms_cli.cases.load import format_validation_error, referenced_file
+    from afms_cli.experiments import read_dma, read_experiments
 
     try:
         spec = CompareExpFile.model_validate(raw)
@@ -130,13 +125,13 @@ def _load(raw: dict, folder: Path, runs_root, progress, run_fits: bool, jobs: in
         raise CaseError(format_validation_error(error, model_cls=CompareExpFile)) from None
     loaded = LoadedCompare(spec, folder, origin)
     if spec.dma is not None:
-        loaded.dma = read_dma(check_source(_relative(spec.dma.table, folder), "dma.table"))
+        loaded.dma = read_dma(referenced_file(spec.dma.table, folder, "dma.table"))
     if spec.experiments is not None:
-        loaded.rows = read_experiments(check_source(_relative(spec.experiments.table, folder), "experiments.table"))
+        loaded.rows = read_experiments(referenced_file(spec.experiments.table, folder, "experiments.table"))
         calibration = spec.experiments.calibration
         if calibration is not None and calibration.table is not None:
             loaded.calibration_rows = read_experiments(
-                check_source(_relative(calibration.table, folder), "experiments.calibration.table"))
+                referenced_file(calibration.table, folder, "experiments.calibration.table"))
         loaded.calibrations = _calibrations(spec, loaded)
         loaded.models = [_model(i, model, folder, runs_root, progress, run_fits, jobs) for i, model in enumerate(spec.models)]
         loaded.tasks = _tasks(spec, loaded)
@@ -197,7 +192,7 @@ def _calibrations(spec, loaded: LoadedCompare) -> dict:
 
 def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool, jobs: int) -> ModelBase:
     from afms_cli.cases.compare_exp import KFit
-    from afms_cli.cases.load import _check_path, _set_path, _validate, read_one_case, resolve_references
+    from afms_cli.cases.load import _check_path, _set_path, _validate, read_one_case, referenced_file, resolve_references
     from afms_cli.solvers.compare_exp import model_case_class
 
     where = f"models[{index}] ({model.name})"
@@ -212,7 +207,8 @@ def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool,
         if not isinstance(drag, dict):
             raise CaseError(f"{where}.case.drag: must be a section")
         if isinstance(model.K, KFit):
-            drag["K"] = _fitted_K(where, _relative(model.K.fit, folder), runs_root, progress, run_fits, jobs)
+            path = referenced_file(model.K.fit, folder, f"{where}.K.fit", "fitk file")
+            drag["K"] = _fitted_K(where, path, runs_root, progress, run_fits, jobs)
             K_source = model.K.fit
         elif isinstance(model.K, dict):
             drag["K"], K_source = dict(model.K), str(model.K.get("from"))
@@ -243,8 +239,6 @@ def _fitted_K(where: str, path: Path, runs_root, progress, run_fits: bool = True
     """The K of a fitk file: its shared K, or its one case's K (its K_start when `run_fits` is False)."""
     from afms_cli.fitk import load_fit, run_fitk
 
-    if not path.is_file():
-        raise CaseError(f"{where}.K.fit: no such fitk file: {path}")
     try:
         if not run_fits:
             return float(load_fit(path).K_start)

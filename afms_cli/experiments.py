@@ -21,7 +21,6 @@ from pathlib import Path
 
 import numpy as np
 
-from afms_cli.errors import CaseError
 from afms_cli.fsi import checked_column_unit, csv_problem, read_number, read_rows, si_factor, unit_of_column
 
 #: DMA columns: symbol -> (dimension, meaning).
@@ -195,9 +194,3 @@ def read_experiments(path: Path, needs_velocity: bool = False) -> list[Experimen
                                   V_fsi=values.get("V_fsi"), note=cell.get("note", "")))
     return rows
 
-
-def check_source(path: Path, what: str) -> Path:
-    """`path` if it is a file, else a CaseError naming `what`."""
-    if not path.is_file():
-        raise CaseError(f"{what}: {'is not a file' if path.exists() else 'no such file'}: {path}")
-    return path

@@ -86,7 +86,7 @@ def _load_fit(raw: dict, folder: Path) -> LoadedFit:
     from afms_cli.cases.bar2d import Bar2DCase
     from afms_cli.cases.fitk import FitFile
     from afms_cli.cases.k_formula import KFormula, pick_formula
-    from afms_cli.cases.load import format_validation_error
+    from afms_cli.cases.load import format_validation_error, referenced_path
     from afms_cli.fsi import read_k_points
 
     try:
@@ -113,7 +113,7 @@ def _load_fit(raw: dict, folder: Path) -> LoadedFit:
     _check_regressions(spec, rows)
     k_points = None
     if spec.k_points is not None:
-        path = _relative(spec.k_points, folder)
+        path = referenced_path(spec.k_points, folder)
         header, columns, sets = read_k_points(path)
         k_points = {"columns": {name: values.tolist() for name, values in columns.items()}, "sets": sets}
         for i, item in enumerate(spec.regression):
@@ -179,11 +179,6 @@ def _check_points(i: int, item, x: list[float]) -> None:
         raise CaseError(f"regression[{i}] ({item.name}): every K value has the same {item.x}; nothing to regress on")
 
 
-def _relative(name: str, folder: Path) -> Path:
-    path = Path(name)
-    return path if path.is_absolute() else folder / path
-
-
 def _base(spec, folder: Path) -> tuple[dict, float]:
     """The base bar2d case, normalised, and the K it starts from."""
     from afms_cli.cases.bar2d import Bar2DCase
@@ -208,7 +203,7 @@ def _base(spec, folder: Path) -> tuple[dict, float]:
 
 
 def _rows(spec, folder: Path, base_normal: dict, model_cls) -> list[FitRow]:
-    from afms_cli.cases.load import _check_path, _set_path
+    from afms_cli.cases.load import _check_path, _set_path, referenced_path
     from afms_cli.fsi import read_table, read_trajectory
     from afms_cli.physics.k_formulas import window_velocity
 
@@ -218,7 +213,7 @@ def _rows(spec, folder: Path, base_normal: dict, model_cls) -> list[FitRow]:
         if path.split(".")[0] == "drag":
             raise CaseError(f"fsi.columns.{column}: '{path}' is what fitk fits; FSI rows give the swimmer and "
                             "its actuation")
-    table_path = _relative(fsi.table, folder)
+    table_path = referenced_path(fsi.table, folder)
     table = read_table(table_path, fsi.columns, fsi.ignore_columns)
     chosen = table.rows
     if fsi.rows is not None:

@@ -97,11 +97,9 @@ def pick_formula(reference: dict, folder: Path, where: str) -> dict:
     unknown = set(reference) - {"from", "name"}
     if unknown:
         raise CaseError(f"{where}: a K reference takes 'from' and 'name', not {', '.join(sorted(unknown))}")
-    path = Path(str(reference["from"]))
-    if not path.is_absolute():
-        path = folder / path
-    if not path.is_file():
-        raise CaseError(f"{where}.from: no such K-formula file: {path}")
+    from afms_cli.cases.load import referenced_file
+
+    path = referenced_file(reference["from"], folder, f"{where}.from", "K-formula file")
     formulas = read_formulas(path)
     names = [str(item.get("name")) for item in formulas]
     name = reference.get("name")

@@ -261,6 +261,20 @@ def read_one_case(reference: str | dict, folder: Path, where: str, expansion_hin
     return resolve_references(raw, own_folder)
 
 
+def referenced_path(name: str | Path, folder: Path) -> Path:
+    """A path a file names: as given if absolute, else relative to `folder` (the naming file's folder)."""
+    path = Path(str(name))
+    return path if path.is_absolute() else folder / path
+
+
+def referenced_file(name: str | Path, folder: Path, where: str, what: str = "file") -> Path:
+    """`referenced_path`, which must be a file; else a CaseError naming the field `where` and `what` it is."""
+    path = referenced_path(name, folder)
+    if not path.is_file():
+        raise CaseError(f"{where}: {'is not a file' if path.exists() else f'no such {what}'}: {path}")
+    return path
+
+
 def resolve_references(raw: dict, folder: Path) -> dict:
     """A case mapping with the files it names replaced by their content: `drag.K: {from: ...}` by the K
     formula (cases.k_formula) and `material: {from: ...}` by the master curve (cases.materials), so the

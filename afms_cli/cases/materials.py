@@ -239,11 +239,9 @@ def resolve_material(raw: dict, folder: Path) -> dict:
     unknown = sorted(set(material) - set(REFERENCE_KEYS))
     if unknown:
         raise CaseError(f"material.{unknown[0]}: unknown key beside 'from' (allowed: {', '.join(REFERENCE_KEYS)})")
-    path = Path(str(material["from"]))
-    if not path.is_absolute():
-        path = folder / path
-    if not path.is_file():
-        raise CaseError(f"material.from: no such master-curve file: {path}")
+    from afms_cli.cases.load import referenced_file
+
+    path = referenced_file(material["from"], folder, "material.from", "master-curve file")
     try:
         master = read_master_file(path)
     except CaseError as error:
