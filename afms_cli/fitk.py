@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from afms_cli.errors import CaseError, SolverError
-from afms_cli.runs import RunResult, quiet, resumable_map, summary_header, table_column, write_run
+from afms_cli.runs import RunResult, quiet, resumable_map, stored_run, summary_header, table_column, write_run
 from afms_cli.store import RunStore, case_key
 
 #: The K-formula file a fit writes into its run folder.
@@ -318,9 +318,8 @@ def run_fitk(source: str | Path | dict, *, runs_root: str | Path = "runs", force
     loaded = load_fit(source)
     key = case_key("fitk", loaded.identity)
     store = RunStore(runs_root)
-    existing = store.find("fitk", key)
-    if existing is not None and not force:
-        return RunResult("fitk", existing, True, key, store.read_summary(existing))
+    if (stored := stored_run(store, "fitk", key, force)) is not None:
+        return stored
     started = time.perf_counter()
     partial = store.root / "fitk" / f".partial-{key}"  # each fitted row, kept until the run is committed
     if force:

@@ -117,9 +117,8 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
     normalised = loaded.normalised()
     key = case_key(command, loaded.identity())
     store = RunStore(runs_root)
-    existing = store.find(command, key)
-    if existing is not None and not force:
-        return RunResult(command, existing, True, key, store.read_summary(existing))
+    if (stored := stored_run(store, command, key, force)) is not None:
+        return stored
 
     solve_point = entry.load("solve_point")
     results = []
@@ -144,6 +143,14 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         "result": result,
     }
     return write_run(store, command, key, normalised, tables, summary, progress, force)
+
+
+def stored_run(store: RunStore, command: str, key: str, force: bool) -> RunResult | None:
+    """The run the store already holds for this key (None if none, or with `force`)."""
+    existing = store.find(command, key)
+    if existing is None or force:
+        return None
+    return RunResult(command, existing, True, key, store.read_summary(existing))
 
 
 def write_run(store: RunStore, command: str, key: str, normalised: dict, tables: dict, summary: dict,

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Callable
 
 from afms_cli.errors import AfmsError, CaseError, SolverError
-from afms_cli.runs import RunResult, quiet, summary_header, write_run
+from afms_cli.runs import RunResult, quiet, stored_run, summary_header, write_run
 from afms_cli.store import RunStore, case_key
 
 #: Actuation keys of the swimmer case that the steering replaces.
@@ -91,9 +91,8 @@ def run_steer(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
     loaded = load_steer(source)
     key = case_key("steer", loaded.identity)
     store = RunStore(runs_root)
-    existing = store.find("steer", key)
-    if existing is not None and not force:
-        return RunResult("steer", existing, True, key, store.read_summary(existing))
+    if (stored := stored_run(store, "steer", key, force)) is not None:
+        return stored
     try:
         result = solve(loaded.spec, loaded.swimmer, progress)
     except AfmsError:
