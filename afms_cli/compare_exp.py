@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from afms_cli.errors import AfmsError, CaseError, SolverError
-from afms_cli.runs import RunResult, quiet, summary_header, table_column, write_run
+from afms_cli.runs import RunResult, quiet, stored_run, summary_header, table_column, write_run
 from afms_cli.store import RunStore, case_key
 
 #: The master-curve file a materials fit writes into its run folder.
@@ -60,6 +60,7 @@ class Task:
     amplitude: float  # m
     frequency: float  # Hz
     voltage: float | None = None
+    measured_speed: float | None = None  # m/s, the row's measured velocity (its swimming Reynolds number)
 
 
 @dataclass
@@ -160,10 +161,10 @@ def _digest(dma) -> str | None:
     return digest.hexdigest()
 
 
-def _group(spec, row) -> str:
+def _group(spec, swimmer: str, frequency: float) -> str:
+    """The calibration group of a swimmer at a frequency (Hz)."""
     by = spec.experiments.calibration.by if spec.experiments.calibration else "frequency"
-    frequency = f"{row.frequency:g} Hz"
-    return f"{row.swimmer} at {frequency}" if by == "swimmer_and_frequency" else frequency
+    return f"{swimmer} at {frequency:g} Hz" if by == "swimmer_and_frequency" else f"{frequency:g} Hz"
 
 
 def _calibrations(spec, loaded: LoadedCompare) -> dict:
@@ -177,7 +178,7 @@ def _calibrations(spec, loaded: LoadedCompare) -> dict:
     groups: dict[str, list] = {}
     for row in points:
         if row.voltage is not None and row.y0a is not None:
-            groups.setdefault(_group(spec, row), []).append(row)
+            groups.setdefault(_group(spec, row.swimmer, row.frequency), []).append(row)
     if not groups:
         raise CaseError("experiments.calibration: no (Vpp, y0a) points: give a calibration table or rows with both")
     lines = {}
@@ -277,7 +278,7 @@ def row_amplitude(spec, loaded: LoadedCompare, row) -> tuple[float, str]:
     """(y0a in m, 'measured' or 'calibration') of an experiment row."""
     if row.y0a is not None:
         return row.y0a, "measured"
-    group = _group(spec, row)
+    group = _group(spec, row.swimmer, row.frequency)
     if row.voltage is None or group not in loaded.calibrations:
         have = ", ".join(loaded.calibrations) or "none"
         raise CaseError(f"experiments.table: row {row.row} ({row.label}) has no y0a and no calibration at its "
@@ -303,7 +304,7 @@ def _tasks(spec, loaded: LoadedCompare) -> list[Task]:
             amplitude, _ = row_amplitude(spec, loaded, row)
             where = f"models[{index}] ({model.name}) at row {row.row} ({row.label})"
             tasks.append(Task("row", index, row.label, _case_at(model, row.frequency, amplitude, where),
-                              amplitude, row.frequency, row.voltage))
+                              amplitude, row.frequency, row.voltage, row.V_ave))
             groups.setdefault((index, row.swimmer, row.frequency), []).append(amplitude)
     unused = [m.name for i, m in enumerate(loaded.models) if not any(task.model == i for task in tasks)]
     if unused:
@@ -312,7 +313,7 @@ def _tasks(spec, loaded: LoadedCompare) -> list[Task]:
     for (index, swimmer, frequency), amplitudes in groups.items() if points else ():
         low, high = spec.curves.range or (min(amplitudes) * (1 - spec.curves.margin),
                                           max(amplitudes) * (1 + spec.curves.margin))
-        calibration = loaded.calibrations.get(_group(spec, _Probe(swimmer, frequency)))
+        calibration = loaded.calibrations.get(_group(spec, swimmer, frequency))
         for amplitude in np.linspace(low, high, points) if high > low else [low]:
             voltage = float(calibration.voltage(amplitude)) if calibration is not None else None
             where = f"models[{index}] curve at {amplitude:.3g} m"
@@ -323,12 +324,6 @@ def _tasks(spec, loaded: LoadedCompare) -> list[Task]:
         raise CaseError(f"{len(tasks)} model solves (rows x models + curves) exceed {MAX_PREDICTIONS}; "
                         "use fewer rows or curves.points")
     return tasks
-
-
-@dataclass(frozen=True)
-class _Probe:
-    swimmer: str
-    frequency: float
 
 
 def run_compare_exp(source: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
@@ -362,6 +357,8 @@ def run_compare_exp(source: str | Path | dict, *, runs_root: str | Path = "runs"
     from afms_cli.cases.compare_exp import KFit
 
     progress = progress or quiet
+    if jobs < 1:
+        raise CaseError(f"--jobs: must be >= 1, got {jobs}")
     loaded = load_compare(source, runs_root, progress, run_fits=False)
     material = None
     if loaded.dma is not None:  # a few tens of ms: a bad DMA table fails before any fitk file is run
@@ -373,9 +370,8 @@ def run_compare_exp(source: str | Path | dict, *, runs_root: str | Path = "runs"
         loaded = load_compare(source, runs_root, progress, jobs=jobs)
     key = case_key("compare-exp", loaded.identity)
     store = RunStore(runs_root)
-    existing = store.find("compare-exp", key)
-    if existing is not None and not force:
-        return RunResult("compare-exp", existing, True, key, store.read_summary(existing))
+    if (stored := stored_run(store, "compare-exp", key, force)) is not None:
+        return stored
     result, tables, texts, warnings = {}, {}, {}, []
     if material is not None:
         progress(material["message"])
@@ -521,14 +517,13 @@ def _degree_sensitivity(dma, spec, fit) -> dict:
 def _solve_task(task: Task, command: str) -> dict:
     from afms_cli.solvers.compare_exp import predict
 
-    return predict(command, task.case_json)
+    return predict(command, task.case_json, task.measured_speed)
 
 
 def _compare(loaded: LoadedCompare, jobs: int, progress, partial: Path | None = None) -> dict:
     """Every model at every row and along its curves; deviations, Reynolds numbers, warnings."""
 
-    from afms_cli.cases.load import _validate
-    from afms_cli.solvers.compare_exp import deviation_statistics, model_case_class, relative_deviation, swimmer_reynolds
+    from afms_cli.solvers.compare_exp import deviation_statistics, relative_deviation
 
     spec, tasks, models = loaded.spec, loaded.tasks, loaded.models
     progress(f"compare-exp: {sum(t.kind == 'row' for t in tasks)} predictions and {sum(t.kind == 'curve' for t in tasks)} "
@@ -546,10 +541,7 @@ def _compare(loaded: LoadedCompare, jobs: int, progress, partial: Path | None = 
                            "y0a_um": _micro(task.amplitude), "Vpp_V": task.voltage, "V_model_um_s": answer["V_um_s"]})
             continue
         row = rows_by_label[task.label]
-        case = _validate(task.case_json, model_case_class(model.command), "")
         measured = _micro(row.V_ave)
-        speed = row.V_ave if row.V_ave is not None else answer["V_um_s"] * 1e-6
-        Re_swim, Re_osc = swimmer_reynolds(case, speed, task.amplitude, task.frequency)
         predictions.append({
             "case": row.label, "swimmer": row.swimmer, "f_Hz": row.frequency, "Vpp_V": row.voltage,
             "y0a_um": _micro(task.amplitude), "y0a_source": "measured" if row.y0a is not None else "calibration",
@@ -560,7 +552,7 @@ def _compare(loaded: LoadedCompare, jobs: int, progress, partial: Path | None = 
             "rel_deviation": relative_deviation(answer["V_um_s"], measured),
             "fsi_rel_deviation": None if row.V_fsi is None or measured is None else row.V_fsi * 1e6 / measured - 1.0,
             "model_vs_fsi": None if row.V_fsi is None else answer["V_um_s"] / (row.V_fsi * 1e6) - 1.0,
-            "Re_swimming": Re_swim, "Re_oscillation": Re_osc,
+            "Re_swimming": answer["Re_swimming"], "Re_oscillation": answer["Re_oscillation"],
             "E_Pa": answer["E_Pa"], "loss_factor": answer["loss_factor"],
         })
     warnings = list(seen_warnings.values())
@@ -607,7 +599,7 @@ def _compare(loaded: LoadedCompare, jobs: int, progress, partial: Path | None = 
         points = [r for r in list(loaded.calibration_rows) + (list(loaded.rows) if spec.experiments.calibration.use_rows
                                                                else []) if r.voltage is not None and r.y0a is not None]
         tables["calibration_points"] = _columns([{"swimmer": r.swimmer, "f_Hz": r.frequency, "Vpp_V": r.voltage,
-                                                  "y0a_um": _micro(r.y0a), "group": _group(spec, r)} for r in points])
+                                                  "y0a_um": _micro(r.y0a), "group": _group(spec, r.swimmer, r.frequency)} for r in points])
     return {"result": result, "tables": tables, "warnings": warnings}
 
 

@@ -143,14 +143,22 @@ def model_case_class(command: str):
     return Bar2DCase
 
 
-def predict(command: str, case_json: dict) -> dict:
+def predict(command: str, case_json: dict, measured_speed: float | None = None) -> dict:
     """Solve one model case (validated here; run in a worker) -> velocity, amplitude, material, warnings.
+
+    Parameters
+    ----------
+    command : {'beam1d', 'bar2d'}
+    case_json : dict
+        The normalised case.
+    measured_speed : float, optional, m/s
+        The measured velocity the swimming Reynolds number takes (else the model's).
 
     Returns
     -------
     dict
         V_um_s, y0a_um (the model's head amplitude), E_Pa and loss_factor (its material at the run's
-        frequency), warnings [(bound, message)].
+        frequency), Re_swimming and Re_oscillation (`swimmer_reynolds`), warnings [(bound, message)].
 
     Raises
     ------
@@ -175,5 +183,7 @@ def predict(command: str, case_json: dict) -> dict:
     if gamma is None:  # a viscosity: gamma = 2 pi f eta / E at the run's frequency (Eq 5.1)
         gamma = material.viscosity * 2.0 * math.pi * case.actuation.frequency / material.youngs_modulus
     warnings = [(w.bound, w.message) for w in result.warnings]  # including a master curve's extrapolation
+    speed = measured_speed if measured_speed is not None else velocity * 1e-6
+    swimming, oscillation = swimmer_reynolds(case, speed, y0a_um * 1e-6, case.actuation.frequency)
     return {"V_um_s": float(velocity), "y0a_um": float(y0a_um), "E_Pa": material.youngs_modulus,
-            "loss_factor": gamma, "warnings": warnings}
+            "loss_factor": gamma, "Re_swimming": swimming, "Re_oscillation": oscillation, "warnings": warnings}
