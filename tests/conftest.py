@@ -35,6 +35,21 @@ SEC39_SWIMMER = {
 
 
 @pytest.fixture
+def app():
+    """The afms typer app with every command registered."""
+    from afms_cli.cli import build_app
+
+    return build_app()
+
+
+def invoke(app, *args):
+    """Run the CLI in-process (typer's CliRunner) with the arguments as strings."""
+    from typer.testing import CliRunner
+
+    return CliRunner().invoke(app, [str(a) for a in args])
+
+
+@pytest.fixture
 def rng():
     return np.random.default_rng(SEED)
 

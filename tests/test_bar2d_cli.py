@@ -9,23 +9,13 @@ import json
 import numpy as np
 import pytest
 import yaml
-from typer.testing import CliRunner
 
-from afms_cli.cli import build_app
+from tests.conftest import invoke
 from tests.test_bar2d import UNIFORM_HEADLESS
 
 SMALL = copy.deepcopy(UNIFORM_HEADLESS)
 SMALL["numerics"] = {"bars": 6, "periods": 4, "velocity_periods": 2}
 SMALL["actuation"] = {"frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN", "phase": "0 deg"}, "target_y0a": "20 um"}
-
-
-@pytest.fixture
-def app():
-    return build_app()
-
-
-def invoke(app, *args):
-    return CliRunner().invoke(app, [str(a) for a in args])
 
 
 def write(tmp_path, raw, name="case.yaml"):

@@ -9,26 +9,15 @@ import math
 import numpy as np
 import pytest
 import yaml
-from typer.testing import CliRunner
 
 from afms_cli import api
-from afms_cli.cli import build_app
 from afms_cli.errors import CaseError, SolverError
 from afms_cli.solvers.compare_exp import deviation_statistics, fit_calibration, relative_deviation
-from tests.conftest import CONFIGS, SEC39_SWIMMER
+from tests.conftest import CONFIGS, SEC39_SWIMMER, invoke
 from tests.test_fitk import CHEAP
 
 ROWS = "case,swimmer,f_Hz,y0a_um,V_ave_um_s,V_fsi_um_s\nA12,s,4600,12,220,234.26\nA19,s,4600,19,380,595.48\n"
 DMA_HEADER = "T_C,f_Hz,E_storage_Pa,tan_delta\n"
-
-
-@pytest.fixture
-def app():
-    return build_app()
-
-
-def invoke(app, *args):
-    return CliRunner().invoke(app, [str(a) for a in args])
 
 
 def setup(tmp_path, rows: str = ROWS, models=None, **extra):

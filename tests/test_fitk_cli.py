@@ -8,24 +8,13 @@ import json
 
 import pytest
 import yaml
-from typer.testing import CliRunner
 
-from afms_cli.cli import build_app
-from tests.conftest import CONFIGS
+from tests.conftest import CONFIGS, invoke
 from tests.test_fitk import CHEAP, COLUMNS
 
 #: V_ave of CHEAP at K = 2.5 is about 190 um/s; 200 um/s needs a slightly larger K.
 HEADER = "case,L_um,f_Hz,Fa_uN,V_ave_um_s\n"
 GOOD_ROW = "one,200,1000,2.7,200\n"
-
-
-@pytest.fixture
-def app():
-    return build_app()
-
-
-def invoke(app, *args):
-    return CliRunner().invoke(app, [str(a) for a in args])
 
 
 def setup(tmp_path, table: str = HEADER + GOOD_ROW, columns=None, **fit):

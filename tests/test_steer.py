@@ -10,12 +10,10 @@ import math
 import numpy as np
 import pytest
 import yaml
-from typer.testing import CliRunner
 
 from afms_cli import api
-from afms_cli.cli import build_app
 from afms_cli.physics import steering
-from tests.conftest import CONFIGS
+from tests.conftest import CONFIGS, invoke
 
 #: The Fig 4-3 sperm-like swimmer, coarse (N = 8, rtol 1e-5): ~0.01 s per period.
 SWIMMER = yaml.safe_load((CONFIGS / "fig4-3.yaml").read_text())
@@ -81,15 +79,6 @@ def test_the_controller_reaches_a_waypoint(tmp_path, target):
     assert np.hypot(*(end - np.array(target) * 1e6).T).min() < 40.0
     if target[0] < 0:  # straight ahead: no detour
         assert run.result["max_cross_track_um"] < 30.0
-
-
-@pytest.fixture
-def app():
-    return build_app()
-
-
-def invoke(app, *args):
-    return CliRunner().invoke(app, [str(a) for a in args])
 
 
 def write(tmp_path, spec):
