@@ -187,8 +187,9 @@ def test_phrozen_master_gives_the_generating_curve_at_the_actuation_frequencies(
         E, gamma, outside = master().at(f)
         x = math.log10(f)
         assert not outside
-        assert E == pytest.approx(anchor * E_true(f), rel=0.01)
-        assert gamma == pytest.approx(g0 + g1 * math.exp(-0.5 * ((x - x_p) / s) ** 2), rel=0.02)
+        # 130 points of 1 % (E) and 2 % (tan delta) noise: the curve is good to a fraction of one point's noise
+        assert E == pytest.approx(anchor * E_true(f), rel=0.005)
+        assert gamma == pytest.approx(g0 + g1 * math.exp(-0.5 * ((x - x_p) / s) ** 2), rel=0.01)
 
 
 def test_a_copy_with_another_frequency_rederives_the_material(tmp_path):
