@@ -11,15 +11,24 @@ import json
 import os
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import typer
 
-from afms_cli.errors import EXIT_BAD_INPUT, EXIT_INTERRUPTED, EXIT_OK, EXIT_POINTS_FAILED, EXIT_SOLVER_FAILED
+from afms_cli.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_POINTS_FAILED,
+    EXIT_SOLVER_FAILED,
+    shorten,
+)
 from afms_cli.registry import SOLVERS
 
 #: Headline keys printed (in this order) by the human-readable output, when present.
 SHOWN_KEYS = ("p_Pa", "y0a_m", "theta0a_rad", "A_acou_m", "f_Hz", "v_um_s", "V_cs_1e6", "c_bar", "efficiency",
+              "V_ave_um_s", "V_x_um_s", "V_y_um_s", "heading_deg", "y0a_um", "F_a_N", "thrust_N",
               "Sp", "omega_ns", "v_max_um_s", "f_at_max_Hz")
 
 app = typer.Typer(
@@ -36,11 +45,35 @@ def _stderr(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
-def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execution: dict | None = None) -> int:
+def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execution: dict | None = None,
+         verbose: bool = False) -> int:
+    """Run one command and print its outcome; numpy's, scipy's and joblib's own warnings are shown with --verbose
+    only (afms's validity warnings always are), in this process and in its worker processes."""
+    saved = os.environ.get("PYTHONWARNINGS")
+    if not verbose:
+        os.environ["PYTHONWARNINGS"] = "ignore"  # inherited by the worker processes started during the run
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            code = _run_and_report(command, case, as_json, force, runs, execution, verbose)
+    finally:
+        if saved is None:
+            os.environ.pop("PYTHONWARNINGS", None)
+        else:
+            os.environ["PYTHONWARNINGS"] = saved
+    if verbose:
+        for item in caught:
+            _stderr(f"python warning: {item.category.__name__}: {item.message} ({Path(item.filename).name}:{item.lineno})")
+    return code
+
+
+def _run_and_report(command: str, case: Path, as_json: bool, force: bool, runs: Path, execution: dict | None,
+                    verbose: bool) -> int:
     from afms_cli.errors import CaseError, NotBuiltError, SolverError
     from afms_cli.runs import run
 
     started = time.perf_counter()
+    detail = _stderr if verbose else None
     try:
         if execution is not None and command == "sweep":
             from afms_cli.sweep import Execution, run_sweep
@@ -49,7 +82,7 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
         elif execution is not None:  # another command that runs itself (fitk), with its options
             result = SOLVERS[command].load("runner")(case, runs_root=runs, force=force, progress=_stderr, **execution)
         else:
-            result = run(command, case, runs_root=runs, force=force, progress=_stderr)
+            result = run(command, case, runs_root=runs, force=force, progress=_stderr, detail=detail)
     except CaseError as error:
         for line in error.lines():
             _stderr(f"error: {line}")
@@ -71,7 +104,7 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
     except Exception as error:  # noqa: BLE001 - last line of defence: a message, not a traceback
         if os.environ.get("AFMS_DEBUG"):
             raise
-        _stderr(f"error: internal error in afms {command}: {type(error).__name__}: {error} "
+        _stderr(f"error: internal error in afms {command}: {type(error).__name__}: {shorten(str(error))} "
                 "(set AFMS_DEBUG=1 for the traceback)")
         return EXIT_SOLVER_FAILED
     for warning in result.warnings:
@@ -157,9 +190,10 @@ def _register_with_jobs(name: str) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout, nothing else."),
         force: bool = typer.Option(False, "--force", help="Recompute even if the run store has this input."),
         runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
+        verbose: bool = typer.Option(False, "--verbose", "-v", help="Also print each solver step and library warnings."),
         jobs: int = typer.Option(2, "--jobs", "-j", help=f"Worker processes for {workers_help} (joblib loky)."),
     ) -> None:
-        raise typer.Exit(_run(name, input_file, as_json, force, runs, {"jobs": jobs}))
+        raise typer.Exit(_run(name, input_file, as_json, force, runs, {"jobs": jobs}, verbose))
 
     app.command(name, help=entry.summary)(command)
 
@@ -209,8 +243,9 @@ def _register_built(name: str) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout, nothing else."),
         force: bool = typer.Option(False, "--force", help="Recompute even if the run store has this case."),
         runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
+        verbose: bool = typer.Option(False, "--verbose", "-v", help="Also print each solver step and library warnings."),
     ) -> None:
-        raise typer.Exit(_run(name, case, as_json, force, runs))
+        raise typer.Exit(_run(name, case, as_json, force, runs, verbose=verbose))
 
     app.command(name, help=entry.summary)(command)
 
@@ -223,12 +258,13 @@ def _register_sweep(name: str) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout, nothing else."),
         force: bool = typer.Option(False, "--force", help="Recompute every point, even if stored."),
         runs: Path = typer.Option(Path("runs"), "--runs", envvar="AFMS_RUNS", help="Root of the run store."),
+        verbose: bool = typer.Option(False, "--verbose", "-v", help="Also print each solver step and library warnings."),
         jobs: int = typer.Option(2, "--jobs", "-j", help="Worker processes (loky backend)."),
         backend: str = typer.Option("loky", "--backend", help="loky (this machine) or dask (a Dask cluster)."),
         scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address, with --backend dask."),
     ) -> None:
         execution = {"jobs": jobs, "backend": backend, "scheduler": scheduler}
-        raise typer.Exit(_run(name, sweep_file, as_json, force, runs, execution))
+        raise typer.Exit(_run(name, sweep_file, as_json, force, runs, execution, verbose))
 
     app.command(name, help=entry.summary)(command)
 

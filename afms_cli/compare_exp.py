@@ -366,12 +366,14 @@ def run_compare_exp(source: str | Path | dict, *, runs_root: str | Path = "runs"
             material = _materials(loaded)
         except CaseError as error:
             raise CaseError(error.problems, source=error.source or loaded.origin) from None
+    store = RunStore(runs_root)
     if any(isinstance(model.K, KFit) for model in loaded.spec.models):
+        store.require_writable("fitk")  # the fit files run (or are answered) first
         loaded = load_compare(source, runs_root, progress, jobs=jobs)
     key = case_key("compare-exp", loaded.identity)
-    store = RunStore(runs_root)
     if (stored := stored_run(store, "compare-exp", key, force)) is not None:
         return stored
+    store.require_writable("compare-exp")
     result, tables, texts, warnings = {}, {}, {}, []
     if material is not None:
         progress(material["message"])

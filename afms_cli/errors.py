@@ -12,6 +12,29 @@ EXIT_POINTS_FAILED = 3
 EXIT_INTERRUPTED = 130
 
 
+#: Longest rendering of an input value in a message (a message never renders a huge input).
+SHOWN_CHARACTERS = 60
+
+
+def shorten(text: str, limit: int = 2 * SHOWN_CHARACTERS) -> str:
+    """`text`, cut to `limit` characters with '...' when longer."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def shown(value) -> str:
+    """repr(value) for a message, cut to SHOWN_CHARACTERS (reprlib: a huge nested input is never rendered whole)."""
+    import reprlib
+
+    limited = reprlib.Repr()
+    limited.maxlevel, limited.maxlist, limited.maxtuple, limited.maxdict = 3, 6, 6, 6
+    limited.maxstring = limited.maxother = limited.maxlong = SHOWN_CHARACTERS
+    try:
+        text = limited.repr(value)
+    except Exception:  # noqa: BLE001 - a value whose repr fails is still named
+        text = f"<{type(value).__name__}>"
+    return shorten(text, SHOWN_CHARACTERS)
+
+
 class AfmsError(Exception):
     """Base class of afms's errors."""
 

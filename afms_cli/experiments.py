@@ -104,11 +104,25 @@ def read_dma(path: Path) -> DmaData:
                 raise csv_problem(path, int(bad[0]) + 1, name, f"the {what} must be > 0, got {body[bad[0]][index]}")
         columns[symbol] = values
     tan_delta = columns[loss_symbol] if loss_symbol == "tan_delta" else columns["E_loss"] / columns["E_storage"]
-    from afms_cli.solvers.materials import MIN_TEMPERATURES
+    from afms_cli.solvers.materials import MIN_SWEEP_FREQUENCIES, MIN_TEMPERATURES
 
+    first_row: dict[tuple[float, float], int] = {}
+    for row, point in enumerate(zip(columns["T"], columns["f"]), start=1):
+        if point in first_row:
+            raise csv_problem(path, row, symbols["f"], f"repeats row {first_row[point]}'s measurement at "
+                              f"{symbols['T']} = {body[row - 1][header.index(symbols['T'])].strip()}, "
+                              f"{symbols['f']} = {body[row - 1][header.index(symbols['f'])].strip()} (a repeated "
+                              "point counts twice in the fit): remove it, or average repeated measurements into one row")
+        first_row[point] = row
     if np.unique(columns["T"]).size < MIN_TEMPERATURES:
         raise csv_problem(path, None, symbols["T"], f"needs at least {MIN_TEMPERATURES} temperatures (two fix only one "
                           "shift difference, not both WLF constants of Eq 5.3)")
+    for temperature in np.unique(columns["T"]):
+        count = np.unique(columns["f"][columns["T"] == temperature]).size
+        if count < MIN_SWEEP_FREQUENCIES:
+            raise csv_problem(path, None, symbols["f"], f"the sweep at {temperature:g} degC has {count} distinct "
+                              f"frequenc{'y' if count == 1 else 'ies'}; the shift between sweeps (Eq 5.3) needs at least "
+                              f"{MIN_SWEEP_FREQUENCIES} per temperature (with two, a curve fits them at any shift)")
     return DmaData(path, columns["T"], columns["f"], columns["E_storage"], tan_delta)
 
 

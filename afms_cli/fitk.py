@@ -182,13 +182,13 @@ def _check_points(i: int, item, x: list[float]) -> None:
 def _base(spec, folder: Path) -> tuple[dict, float]:
     """The base bar2d case, normalised, and the K it starts from."""
     from afms_cli.cases.bar2d import Bar2DCase
-    from afms_cli.cases.load import _validate, read_one_case
+    from afms_cli.cases.load import _validate, read_one_case, under
 
     base_raw = read_one_case(spec.base, folder, "base", "a fit's base is one bar2d case; the FSI rows are its variations")
     try:
         base = _validate(base_raw, Bar2DCase, "")
     except CaseError as error:
-        raise CaseError([f"base.{problem}" for problem in error.problems]) from None
+        raise CaseError([under("base", problem) for problem in error.problems]) from None
     if base.drag.model != "crft":
         raise CaseError(f"base.drag.model: fitk fits the CRFT factor K; the base case uses {base.drag.model}")
     K = base.drag.K
@@ -320,6 +320,7 @@ def run_fitk(source: str | Path | dict, *, runs_root: str | Path = "runs", force
     store = RunStore(runs_root)
     if (stored := stored_run(store, "fitk", key, force)) is not None:
         return stored
+    store.require_writable("fitk")
     started = time.perf_counter()
     partial = store.root / "fitk" / f".partial-{key}"  # each fitted row, kept until the run is committed
     if force:

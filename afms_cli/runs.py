@@ -81,7 +81,7 @@ def quiet(message: str) -> None:
 
 
 def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
-        progress: Callable[[str], None] | None = None) -> RunResult:
+        progress: Callable[[str], None] | None = None, detail: Callable[[str], None] | None = None) -> RunResult:
     """Run `command` on a case file (or mapping), or answer it from the run store.
 
     Parameters
@@ -95,6 +95,9 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         Recompute even if the run store has this case.
     progress : callable, optional
         Receives progress messages (the CLI prints them on stderr).
+    detail : callable, optional
+        Receives a single point's step-by-step solver messages (the modes tried, each F_a iterate); the CLI
+        passes them on with --verbose only.
 
     Raises
     ------
@@ -119,11 +122,12 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
     store = RunStore(runs_root)
     if (stored := stored_run(store, command, key, force)) is not None:
         return stored
+    store.require_writable(command)
 
     solve_point = entry.load("solve_point")
     results = []
     many = len(loaded.points) > 1
-    point_progress = quiet if many else progress  # one bar for many points, not a line per point
+    point_progress = quiet if many or detail is None else detail  # one bar for many points, not a line per point
     for point in _progress_bar(loaded.points, command, enabled=many and progress is not quiet):
         label = _point_label(point, loaded.scan_parameter)
         try:
@@ -292,12 +296,25 @@ def resumable_map(function: Callable, arguments: list[tuple], jobs: int, partial
 
         results = Parallel(n_jobs=min(jobs, len(todo)), backend="loky", return_as="generator")(
             delayed(_indexed)(function, i, arguments[i]) for i in todo)
-        for i, answer in results:
+        for i, answer in quietly_closed(results):
             keep(i, answer)
     else:
         for i in todo:
             keep(i, function(*arguments[i]))
     return [answers[i] for i in range(len(arguments))]
+
+
+def quietly_closed(results):
+    """The items of a joblib result generator; if the loop stops early (Ctrl-C, a failed item), the generator
+    is closed here, without joblib's "N tasks ... have been cancelled" warning on stderr."""
+    import warnings
+
+    try:
+        yield from results
+    finally:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            results.close()
 
 
 def _indexed(function: Callable, i: int, arguments: tuple) -> tuple[int, Any]:

@@ -35,7 +35,7 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
     from pydantic import ValidationError
 
     from afms_cli.cases.bar2d import Bar2DCase
-    from afms_cli.cases.load import _validate, format_validation_error, read_one_case, read_yaml
+    from afms_cli.cases.load import _validate, command_of_case, format_validation_error, read_one_case, read_yaml, under
     from afms_cli.cases.steer import SteerFile
 
     origin = None if isinstance(source, dict) else str(source)
@@ -47,6 +47,9 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
         except ValidationError as error:
             raise CaseError(format_validation_error(error, model_cls=SteerFile)) from None
         swimmer_raw = read_one_case(spec.swimmer, folder, "swimmer", "the swimmer is one bar2d case")
+        other = command_of_case(swimmer_raw, exclude=Bar2DCase)
+        if other is not None:
+            raise CaseError(f"swimmer: this is an afms {other} case; afms steer steers a bar2d swimmer: give a bar2d case")
         actuation = swimmer_raw.get("actuation")
         if not isinstance(actuation, dict) or "frequency" not in actuation:
             raise CaseError("swimmer.actuation.frequency: missing (the acoustic frequency)")
@@ -60,7 +63,7 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
         try:
             swimmer = _validate(swimmer_raw, Bar2DCase, "")
         except CaseError as error:
-            raise CaseError([f"swimmer.{problem}" for problem in error.problems]) from None
+            raise CaseError([under("swimmer", problem) for problem in error.problems]) from None
         if swimmer.numerics.formulation == "full":
             raise CaseError("swimmer.numerics.formulation: steer runs the reduced formulation (the magnet's torque "
                             "is added there); remove formulation: full")
@@ -93,6 +96,7 @@ def run_steer(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
     store = RunStore(runs_root)
     if (stored := stored_run(store, "steer", key, force)) is not None:
         return stored
+    store.require_writable("steer")
     try:
         result = solve(loaded.spec, loaded.swimmer, progress)
     except AfmsError:

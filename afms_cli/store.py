@@ -124,6 +124,36 @@ class RunStore:
     def __init__(self, root: str | Path = "runs"):
         self.root = Path(root)
 
+    def require_writable(self, command: str) -> None:
+        """CaseError (bad input, exit 2) unless runs can be written under `root/command`; called before any work.
+
+        Writes and removes a probe file there, so a read-only directory or filesystem, a regular file given
+        as the root, or a full disk are found before a solve, not after it. Folders it had to create for the
+        probe are removed again: a run that then fails leaves nothing behind.
+        """
+        from afms_cli.errors import CaseError
+
+        parent = self.root / command
+        created = [p for p in [parent, *parent.parents] if not p.exists()]
+        try:
+            parent.mkdir(parents=True, exist_ok=True)
+            handle, probe = tempfile.mkstemp(prefix=".write-probe-", dir=parent)
+            os.close(handle)
+            os.unlink(probe)
+        except OSError as error:
+            reason = error.strerror or type(error).__name__
+            blocking = next((p for p in [parent, *parent.parents] if p.exists() and not p.is_dir()), None)
+            if blocking is not None:
+                reason = f"{blocking} is a file, not a folder"
+            raise CaseError(f"--runs {self.root}: cannot write runs there ({reason}); give a writable folder "
+                            "(--runs DIR or AFMS_RUNS)") from None
+        finally:
+            for folder in created:  # deepest first
+                try:
+                    folder.rmdir()
+                except OSError:
+                    pass
+
     def folder(self, command: str, key: str) -> Path:
         return self.root / command / key
 

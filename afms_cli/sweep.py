@@ -30,9 +30,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
-from afms_cli.errors import AfmsError, CaseError, SolverError
+from afms_cli.errors import AfmsError, CaseError, shorten
 from afms_cli.registry import SOLVERS
-from afms_cli.runs import RunResult, check_finite, draw_plots, quiet, summary_header
+from afms_cli.runs import RunResult, check_finite, draw_plots, quiet, quietly_closed, summary_header
 from afms_cli.store import (
     SUMMARY_FILE,
     RunStore,
@@ -102,9 +102,7 @@ def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
     Raises
     ------
     CaseError
-        Bad sweep file (nothing is written).
-    SolverError
-        The sweep could not run at all (e.g. no Dask scheduler).
+        Bad sweep file or options, an unwritable run store, an unreachable Dask scheduler (nothing is written).
     """
     from afms_cli.cases.sweep import load_sweep
 
@@ -122,6 +120,7 @@ def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
     existing = store.find("sweep", key)
     if existing is not None and not force:
         return _answer(store, existing, key, computed=0, cached=True)
+    store.require_writable("sweep")
     folder = store.root / "sweep"
     with _executor(execution) as executor:  # connects to Dask first: a failure there writes nothing
         (folder / ".locks").mkdir(parents=True, exist_ok=True)
@@ -517,7 +516,7 @@ class _Executor:
             from joblib import parallel_config
 
             with parallel_config(backend="dask"):
-                for i, result in Parallel(n_jobs=-1, return_as="generator_unordered", batch_size=1)(calls):
+                for i, result in quietly_closed(Parallel(n_jobs=-1, return_as="generator_unordered", batch_size=1)(calls)):
                     yield heads[i], result
             return
         jobs = min(self.execution.jobs, len(tasks))
@@ -525,7 +524,8 @@ class _Executor:
             for i, (*_, (fn, args)) in enumerate(tasks):
                 yield heads[i], fn(*args)
             return
-        for i, result in Parallel(n_jobs=jobs, backend="loky", return_as="generator_unordered", batch_size=1)(calls):
+        for i, result in quietly_closed(Parallel(n_jobs=jobs, backend="loky", return_as="generator_unordered",
+                                                 batch_size=1)(calls)):
             yield heads[i], result
 
     def map_list(self, fn, argument_lists: list) -> list:
@@ -557,7 +557,9 @@ class _executor:
             try:
                 self.executor.client = Client(execution.scheduler, timeout="10s")
             except Exception as error:  # noqa: BLE001 - connection failures come in many types
-                raise SolverError(f"cannot connect to the Dask scheduler at {execution.scheduler}: {error}") from None
+                raise CaseError(f"--scheduler {execution.scheduler}: cannot connect to a Dask scheduler there "
+                                f"({shorten(str(error) or type(error).__name__)}); start one (dask scheduler) or "
+                                "check the address") from None
         return self.executor
 
     def __exit__(self, *exc) -> None:

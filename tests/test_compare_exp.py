@@ -262,7 +262,7 @@ BAD_FILES = [
     ({"experiments": {"table": "rows.csv"}, "models": [{"name": "b", "command": "beam1d", "case": SEC39_SWIMMER,
                                                          "K": 3}]}, "remove it from a beam1d model"),
     ({"experiments": {"table": "rows.csv"}, "models": [{"name": "b", "command": "head", "case": SEC39_SWIMMER}]},
-     "models.0.command"),
+     "models[0].command"),
     ({"experiments": {"table": "nothing.csv"}, "models": [{"name": "b", "command": "beam1d", "case": SEC39_SWIMMER}]},
      "experiments.table: no such file"),
     ({"experiments": {"table": "rows.csv"}, "colour": 1, "models": [{"name": "b", "command": "beam1d",

@@ -110,7 +110,7 @@ def test_steer_cli_json_keys_and_cache(tmp_path, app):
     ([*PUSH, {"actuator": "sound_angle", "periods": [0, 10], "value": "90 deg"}], "actuator"),
     ([*PUSH, {"actuator": "acoustic_angle", "periods": [2, 10], "value": "90 deg"}], "it needs a value from period 0"),
     ([*PUSH, {"actuator": "torque", "periods": [0, 10], "value": "1 uN"}], "expected a torque"),
-    ([{"actuator": "acoustic_angle", "periods": [0, 10], "value": "90 deg"}], "nothing propels the swimmer"),
+    ([{"actuator": "acoustic_angle", "periods": [0, 10], "value": "90 deg"}], "nothing drives the swimmer"),
     ([*PUSH, {"actuator": "field_angle", "periods": [0, 10], "value": "90 deg"}], "give magnet"),
 ])
 def test_schedule_errors_are_one_line_exit_2(tmp_path, app, schedule, expected):

@@ -249,7 +249,7 @@ BAD_SWEEPS = {
     "step not dividing": (lambda s: s["axes"][1].update(values={"start": 0, "stop": 10, "step": 3}),
                           "axes[1].values.step"),
     "num and step": (lambda s: s["axes"][1].update(values={"start": 0, "stop": 10, "step": 1, "num": 3}),
-                     "axes.1.values"),
+                     "axes[1].values"),
     "impossible value": (lambda s: s["axes"][0].update(values=[1, -2]), "axes[0].values[1]"),
     "log range from zero": (lambda s: s["axes"][1].update(values={"start": 0, "stop": 10, "num": 3,
                                                                   "spacing": "log"}), "log spacing"),
@@ -533,7 +533,8 @@ def test_chunks_cut_under_another_plan_are_recomputed(tmp_path):
 
 
 def test_an_unreachable_dask_scheduler_fails_without_writing(tmp_path):
+    """A scheduler that cannot be reached is a bad option (exit 2 through the CLI), not a solver failure."""
     pytest.importorskip("distributed")
-    with pytest.raises(SolverError, match="Dask scheduler"):
+    with pytest.raises(CaseError, match="--scheduler tcp://127.0.0.1:9: cannot connect to a Dask scheduler"):
         api.sweep(grid_sweep(), runs_root=tmp_path / "runs", backend="dask", scheduler="tcp://127.0.0.1:9")
     assert not (tmp_path / "runs").exists()

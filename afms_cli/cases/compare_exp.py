@@ -32,7 +32,7 @@ from pydantic import Field, field_validator, model_validator
 
 from afms_cli.cases.materials import temperature_C
 from afms_cli.cases.quantities import Frequency, Length, Modulus, number
-from afms_cli.cases.section import Section
+from afms_cli.cases.section import Section, Title
 
 #: Most rows of an experiment table x models a run may solve (a sweep is the tool for more).
 MAX_PREDICTIONS = 5_000
@@ -136,7 +136,7 @@ class CompareExpFile(Section):
 
     case_expansions: ClassVar[bool] = False
 
-    title: str | None = None
+    title: Title | None = None
     dma: DmaSpec | None = None
     experiments: ExperimentsSpec | None = None
     models: list[ModelSpec] = Field(default_factory=list)

@@ -33,6 +33,7 @@ from typing import Any, ClassVar, Literal
 from pydantic import Field, model_validator
 
 from afms_cli.cases.models import Section
+from afms_cli.cases.section import Title
 from afms_cli.cases.quantities import number
 
 #: Most bar2d solves a single K search may use.
@@ -128,7 +129,7 @@ class FitFile(Section):
 
     case_expansions: ClassVar[bool] = False  # no scan/series at its top level (load.format_validation_error)
 
-    title: str | None = None
+    title: Title | None = None
     base: str | dict[str, Any] | None = Field(None, title="bar2d case file (relative to the fit file) or mapping")
     fsi: FsiSource | None = None
     fit: FitSpec = FitSpec()

@@ -16,12 +16,13 @@ import copy
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, ClassVar, Literal
 
 from pydantic import BaseModel, Field, ValidationError
 
 from afms_cli.cases.models import Section
-from afms_cli.errors import CaseError
+from afms_cli.cases.reading import read_yaml  # noqa: F401 - the reader every input file goes through
+from afms_cli.errors import CaseError, shorten, shown
 
 #: Keys a case file may carry beside its model's sections.
 EXPANSION_KEYS = ("scan", "series")
@@ -41,12 +42,16 @@ class RangeSpec(Section):
 class Scan(Section):
     """A one-parameter scan over a dotted field path."""
 
+    case_expansions: ClassVar[bool] = False  # not a case: no scan/series inside it
+
     parameter: str
     values: list[str | float] | RangeSpec
 
 
 class SeriesMember(Section):
     """One line of a plot: overrides applied to the base case."""
+
+    case_expansions: ClassVar[bool] = False
 
     label: str
     set: dict[str, Any] = Field(default_factory=dict)
@@ -107,49 +112,6 @@ class LoadedCase:
         return out
 
 
-def _unique_key_loader():
-    """A yaml SafeLoader subclass that refuses duplicate keys (PyYAML keeps the last one silently)."""
-    import yaml
-
-    class Loader(yaml.SafeLoader):
-        pass
-
-    def construct_mapping(loader, node, deep=False):
-        mapping = {}
-        for key_node, value_node in node.value:
-            key = loader.construct_object(key_node, deep=deep)
-            if key in mapping:
-                raise CaseError(f"line {key_node.start_mark.line + 1}: key {key!r} appears twice")
-            mapping[key] = loader.construct_object(value_node, deep=deep)
-        return mapping
-
-    Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, construct_mapping)
-    return Loader
-
-
-def read_yaml(path: str | Path, what: str = "case file") -> dict:
-    """The mapping in a YAML file; CaseError if it cannot be read or is not a mapping (`what` names it)."""
-    import yaml
-
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as error:
-        raise CaseError(f"cannot read the {what} ({error.strerror})", source=str(path)) from None
-    try:
-        data = yaml.load(text, Loader=_unique_key_loader())  # noqa: S506 - a SafeLoader subclass
-    except CaseError as error:
-        raise CaseError(error.problems, source=str(path)) from None
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        where = f"line {mark.line + 1}: " if mark is not None else ""
-        problem = getattr(error, "problem", None) or str(error)
-        raise CaseError(f"not valid YAML: {where}{problem}", source=str(path)) from None
-    if not isinstance(data, dict):
-        raise CaseError(f"a {what} must be a mapping of sections", source=str(path))
-    return data
-
-
 def _type_tags() -> set[str]:
     names = set()
     stack = [Section]
@@ -163,24 +125,50 @@ def _type_tags() -> set[str]:
 _TYPE_TOKEN = re.compile(r"^(int|float|str|bool|none|literal\[.*\]|function-.*|list\[.*\]|dict\[.*\]|union\[.*\])$")
 
 
-def format_validation_error(error: ValidationError, prefix: str = "", model_cls=None) -> list[str]:
-    """One line per problem, '<dotted.field>: <message>', from a pydantic ValidationError.
+#: pydantic error types that only say "the input is not of this type" (one branch of a union refusing it).
+_TYPE_MISMATCH = re.compile(r"^(.*_type|is_instance_of|model_attributes_type|literal_error|union_tag_invalid)$")
 
-    With `model_cls`, an unknown key's line lists the keys allowed where it stands.
+
+def field_path(parts) -> str:
+    """A field path in the style of every afms message: 'axes[0].num', 'series[2].set', 'schedule[1]'."""
+    out = ""
+    for part in parts:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += f".{part}" if out else str(part)
+    return out
+
+
+def format_validation_error(error: ValidationError, prefix: str = "", model_cls=None) -> list[str]:
+    """One line per problem, '<field.path>: <message>', from a pydantic ValidationError.
+
+    Field paths are written as `field_path` does (`axes[0].num`). Where a union's branches all refuse
+    an input, only the branch the input was meant for speaks: a branch that merely says "not a list"
+    is dropped when another branch found a real problem with the value (or inside it). With `model_cls`, an unknown key's
+    line lists the keys allowed where it stands.
     """
     tags = _type_tags()
+    items = []
+    for item in error.errors():
+        parts = [p for p in item["loc"] if not (isinstance(p, str) and (p in tags or _TYPE_TOKEN.match(p)))]
+        items.append((tuple(parts), item))
+    substantive = [parts for parts, item in items if not _TYPE_MISMATCH.match(item["type"])]
+    explained = {parts[:k] for parts in substantive for k in range(len(parts) + 1)}  # at or above a real problem
     by_location: dict[str, list[str]] = {}
     inputs: dict[str, Any] = {}
-    for item in error.errors():
-        parts = [str(p) for p in item["loc"] if not (isinstance(p, str) and (p in tags or _TYPE_TOKEN.match(p)))]
-        location = ".".join(parts)  # empty for a whole-case check, whose message names its fields
-        if prefix:
-            location = f"{prefix}.{location}" if parts else prefix
+    for parts, item in items:
         kind = item["type"]
+        if _TYPE_MISMATCH.match(kind) and parts in explained:
+            continue  # another branch of the union took this value and found what is wrong with it
+        location = field_path(parts)  # empty for a whole-case check, whose message names its fields
+        if prefix:
+            location = (f"{prefix}{location}" if location.startswith("[") else f"{prefix}.{location}") if parts else prefix
         if kind == "extra_forbidden":
             message = "unknown key"
             if model_cls is not None:
-                classes, _ = _classes_at(model_cls, parts[:-1])
+                names = [p for p in parts[:-1] if isinstance(p, str)]
+                classes, _ = _classes_at(model_cls, names)
                 known = sorted({name for cls in classes for name in cls.model_fields})
                 if len(parts) == 1 and getattr(model_cls, "case_expansions", True):
                     known = sorted(known + list(EXPANSION_KEYS))
@@ -189,7 +177,7 @@ def format_validation_error(error: ValidationError, prefix: str = "", model_cls=
         elif kind == "missing":
             message = "missing (required)"
         else:
-            message = re.sub(r"^(Value error|Assertion failed), ", "", item["msg"])
+            message = shorten(re.sub(r"^(Value error|Assertion failed), ", "", item["msg"]), 300)
         by_location.setdefault(location, [])
         if message not in by_location[location]:
             by_location[location].append(message)
@@ -201,7 +189,7 @@ def format_validation_error(error: ValidationError, prefix: str = "", model_cls=
         if len(messages) == 1:
             lines.append(f"{lead}{messages[0]}")
         else:
-            lines.append(f"{lead}invalid value {inputs[location]!r} ({'; or '.join(messages)})")
+            lines.append(f"{lead}invalid value {shown(inputs[location])} ({'; or '.join(messages)})")
     return lines
 
 
@@ -408,14 +396,10 @@ def load_case(source: str | Path | dict, model_cls: type[BaseModel], ignore_sect
 def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...]) -> LoadedCase:
     raw = {key: value for key, value in raw.items() if key not in ignore_sections}
     expansion = {key: raw.pop(key) for key in EXPANSION_KEYS if key in raw}
-    try:
-        scan = Scan.model_validate(expansion["scan"]) if "scan" in expansion else None
-        series_list = [SeriesMember.model_validate(item) for item in expansion.get("series") or []]
-        if "series" in expansion and not isinstance(expansion["series"], list):
-            raise CaseError("series: must be a list of {label, set}")
-    except ValidationError as error:
-        key = "scan" if "scan" in expansion and not isinstance(expansion.get("scan"), Scan) else "series"
-        raise CaseError(format_validation_error(error, prefix=key)) from None
+    if "series" in expansion and not isinstance(expansion["series"], list):
+        raise CaseError("series: must be a list of {label, set}")
+    scan = _validate_part(Scan, expansion["scan"], "scan") if "scan" in expansion else None
+    series_list = [_validate_part(SeriesMember, item, f"series[{i}]") for i, item in enumerate(expansion.get("series") or [])]
     if "series" in expansion and not series_list:
         raise CaseError("series: empty")
     labels = [member.label for member in series_list]
@@ -423,9 +407,9 @@ def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...
         raise CaseError("series: labels must be distinct")
     if scan is not None:
         _check_path(model_cls, scan.parameter, "scan.parameter")
-    for member in series_list:
+    for i, member in enumerate(series_list):
         for path in member.set:
-            _check_path(model_cls, path, f"series '{member.label}'")
+            _check_path(model_cls, path, f"series[{i}].set")
 
     base = _validate(raw, model_cls, "")
     values = _scan_values(scan) if scan is not None else [None]
@@ -442,7 +426,7 @@ def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...
                 _set_path(variant, path, value)
         for value in values:
             point_raw = variant
-            where = f"series '{member.label}'" if member is not None else ""
+            where = f"series[{labels.index(member.label)}] '{member.label}'" if member is not None else ""
             if scan is not None:
                 point_raw = copy.deepcopy(variant)
                 _set_path(point_raw, scan.parameter, value)
@@ -458,6 +442,14 @@ def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...
             points.append(CasePoint(series=member.label if member else None, scan_value=scan_value, case=case))
     return LoadedCase(points=points, scan_parameter=scan.parameter if scan else None, scan_unit=scan_unit, base=base,
                       series_sets=series_sets, scan_values=scan_json)
+
+
+def _validate_part(model_cls: type[BaseModel], raw: Any, prefix: str) -> BaseModel:
+    """One part of a file (a scan, a series member) validated, its problems prefixed with where it stands."""
+    try:
+        return model_cls.model_validate(raw)
+    except ValidationError as error:
+        raise CaseError(format_validation_error(error, prefix=prefix, model_cls=model_cls)) from None
 
 
 def _json_at(case: BaseModel, path: str) -> Any:
@@ -487,7 +479,55 @@ def _validate(raw: dict, model_cls: type[BaseModel], where: str) -> BaseModel:
     try:
         return model_cls.model_validate(raw)
     except ValidationError as error:
-        lines = format_validation_error(error, model_cls=model_cls)
+        lines = case_problems(error, raw, model_cls) if not where else format_validation_error(error, model_cls=model_cls)
         if where:
             lines = [f"[{where}] {line}" for line in lines]
         raise CaseError(lines) from None
+
+
+def under(where: str, problem: str) -> str:
+    """A problem line of a nested case, placed under `where`: 'base.flagellum.length: ...' for a field's
+    problem, 'base: ...' for a line that names no field."""
+    head, separator, _ = problem.partition(": ")
+    is_path = bool(separator and head) and " " not in head and not head.startswith("[")
+    return f"{where}.{problem}" if is_path else f"{where}: {problem}"
+
+
+def case_problems(error: ValidationError, raw: Any, model_cls: type[BaseModel]) -> list[str]:
+    """The lines of a case that does not validate; one line if it is another command's case.
+
+    A beam1d case given where a bar2d case is expected fails on a dozen fields; what is wrong is that it is
+    the other command's case, and that is what the user is told (`command_of_case`).
+    """
+    other = command_of_case(raw, exclude=model_cls)
+    if other is not None:
+        expected = next((name for name, cls in _case_models() if _related(cls, model_cls)), model_cls.__name__)
+        return [f"this is an afms {other} case, not an afms {expected} case (it validates as {other}): run "
+                f"`afms {other}` on it, or give a {expected} case here"]
+    return format_validation_error(error, model_cls=model_cls)
+
+
+def _case_models() -> list[tuple[str, type[BaseModel]]]:
+    from afms_cli.registry import SOLVERS
+
+    return [(name, entry.load("case_model")) for name, entry in SOLVERS.items() if entry.case_model is not None]
+
+
+def _related(a: type, b: type) -> bool:
+    """One case model is the other or derives from it (a command's model may refine a shared one)."""
+    return issubclass(a, b) or issubclass(b, a)
+
+
+def command_of_case(raw: Any, exclude: type[BaseModel] | None = None) -> str | None:
+    """The command whose case model `raw` validates against as it stands (no section dropped), if any."""
+    if not isinstance(raw, dict):
+        return None
+    for name, cls in _case_models():
+        if exclude is not None and _related(cls, exclude):
+            continue
+        try:
+            cls.model_validate(raw)
+        except (ValidationError, CaseError, ValueError):
+            continue
+        return name
+    return None

@@ -31,7 +31,7 @@ from afms_cli.cases.quantities import (
     ViscosityOrZero,
     number,
 )
-from afms_cli.cases.section import Section
+from afms_cli.cases.section import Section, Title
 
 #: Most modes a case may ask for (the stable modes are exact far beyond this).
 MAX_MODES = 200
@@ -243,18 +243,18 @@ class Outputs(Section):
 class DimensionlessGroups(Section):
     """A uniform flagellum given by its dimensionless groups (Sec 3.7-3.8) instead of dimensions."""
 
-    Sp: number(ge=0.0) = Field(title="sperm number S_p (Eq 3.47)")
-    omega_ns: number(ge=0.0) = Field(title="resonance index omega_ns (Eq 3.48)")
-    gamma: number(ge=0.0) = Field(0.0, title="loss factor gamma")
-    xi0a: number(ge=0.0) = Field(title="heave amplitude y0a / L")
-    theta0a: number(ge=0.0) = Field(title="pitch amplitude theta0a in rad")
+    Sp: number(ge=0.0, plausible=(0.0, 1e3)) = Field(title="sperm number S_p (Eq 3.47)")
+    omega_ns: number(ge=0.0, plausible=(0.0, 1e6)) = Field(title="resonance index omega_ns (Eq 3.48)")
+    gamma: number(ge=0.0, plausible=(0.0, 1e3)) = Field(0.0, title="loss factor gamma")
+    xi0a: number(ge=0.0, lt=1.0) = Field(title="heave amplitude y0a / L (below 1: an amplitude below the length)")
+    theta0a: number(ge=0.0, plausible=(0.0, 6.283185307179586)) = Field(title="pitch amplitude theta0a in rad")
     phi_h: Phase = Field(180.0, title="phase phi_h")
 
 
 class HeadCase(Section):
     """Case of `afms head`: the fluid and the acoustic drive of the head (Sec 3.2)."""
 
-    title: str | None = None
+    title: Title | None = None
     fluid: Fluid
     head: Head | None = None
     actuation: Actuation
@@ -269,7 +269,7 @@ class HeadCase(Section):
 class Beam1DCase(RederivesMaterial, Section):
     """Case of `afms beam1d`: a swimmer with a 1D flagellum (Chapter 3), or its dimensionless groups."""
 
-    title: str | None = None
+    title: Title | None = None
     fluid: Fluid | None = None
     head: Head | None = None
     flagellum: Flagellum | None = None
@@ -300,6 +300,10 @@ class Beam1DCase(RederivesMaterial, Section):
             material = with_master_values(self.material, self.actuation.frequency, ("youngs_modulus", "loss_factor"))
             object.__setattr__(self, "material", material)  # the validated case carries the derived values
         flagellum, method = self.flagellum, self.numerics.method
+        motion = self.actuation.head_motion
+        if isinstance(motion, PrescribedHeadMotion) and motion.y0a >= flagellum.length:
+            raise ValueError(f"actuation.head_motion.y0a ({motion.y0a:g} m) must be below flagellum.length "
+                             f"({flagellum.length:g} m): the small-slope beam model is meaningless for larger heaves")
         if method == "exact" and flagellum.taper != 0.0:
             raise ValueError("numerics.method exact is the uniform closed form; it needs flagellum.taper = 0")
         if method == "cauchy_euler":

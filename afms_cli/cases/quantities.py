@@ -9,9 +9,11 @@ is stored as a float in the canonical unit, rounded to 12 significant digits so 
 
 from __future__ import annotations
 
+import typing
+from dataclasses import dataclass
 from typing import Annotated, Any
 
-from pydantic import BeforeValidator, PlainSerializer
+from pydantic import BaseModel, BeforeValidator, PlainSerializer
 
 from afms_cli.units import round_significant, to_unit
 
@@ -29,7 +31,38 @@ def _bounds_message(value: float, unit: str, gt, ge, lt, le) -> str | None:
     return None
 
 
-def quantity(kind: str, unit: str | None, *, gt=None, ge=None, lt=None, le=None, bare_allowed: bool = True):
+#: Plausible magnitudes (canonical unit) of each kind of quantity: wide enough for any micro-swimmer afms
+#: models, and for its table-top analogues, so that a value outside is a typo of a unit or an exponent.
+#: A value outside runs, with an `implausible_value` warning (README, "Validity warnings").
+PLAUSIBLE_RANGES = {
+    "length": (1e-9, 1.0),  # m: 1 nm .. 1 m
+    "frequency": (1e-3, 1e10),  # Hz
+    "pressure": (1e-3, 1e9),  # Pa
+    "modulus": (1.0, 1e12),  # Pa: a soft gel .. diamond
+    "intensity": (1e-6, 1e10),  # W/m^2
+    "density": (0.1, 3e4),  # kg/m^3: a gas .. osmium
+    "viscosity": (1e-6, 1e9),  # Pa s: a gas .. a polymer's Kelvin-Voigt viscosity at low frequency
+    "speed": (1e-12, 1e5),  # m/s
+    "force": (1e-18, 1.0),  # N
+    "torque": (1e-27, 1e-3),  # N m
+    "bending stiffness": (1e-30, 1e4),  # N m^2
+    "drag coefficient per unit length": (1e-8, 1e10),  # Pa s
+    "phase angle": (0.0, 3600.0),  # deg: ten turns
+    "angle": (0.0, 6.283185307179586),  # rad: an amplitude
+}
+
+
+@dataclass(frozen=True)
+class QuantityInfo:
+    """What a quantity field holds (found in its Annotated metadata by `implausible_values`)."""
+
+    kind: str
+    unit: str | None
+    plausible: tuple[float, float] | None
+
+
+def quantity(kind: str, unit: str | None, *, gt=None, ge=None, lt=None, le=None, bare_allowed: bool = True,
+             plausible: tuple[float, float] | None = None):
     """An Annotated float type for a physical quantity (or, with unit None, a dimensionless number).
 
     Parameters
@@ -43,6 +76,9 @@ def quantity(kind: str, unit: str | None, *, gt=None, ge=None, lt=None, le=None,
         Bounds in the canonical unit.
     bare_allowed : bool
         Whether a bare number (read in `unit`) is accepted.
+    plausible : (low, high), optional
+        Plausible magnitudes (default: PLAUSIBLE_RANGES[kind], if any); outside them a case runs with a
+        warning (`implausible_values`).
     """
     shown_unit = unit or ""
 
@@ -65,18 +101,70 @@ def quantity(kind: str, unit: str | None, *, gt=None, ge=None, lt=None, le=None,
             raise ValueError(message)
         return round_significant(magnitude)
 
+    info = QuantityInfo(kind, unit, plausible if plausible is not None else PLAUSIBLE_RANGES.get(kind))
     if unit is None:
-        return Annotated[float, BeforeValidator(parse)]
+        return Annotated[float, BeforeValidator(parse), info]
     return Annotated[
         float,
         BeforeValidator(parse),
         PlainSerializer(lambda v: f"{v!r} {unit}", return_type=str, when_used="json"),
+        info,
     ]
 
 
-def number(*, gt=None, ge=None, lt=None, le=None):
+def number(*, gt=None, ge=None, lt=None, le=None, plausible: tuple[float, float] | None = None):
     """An Annotated float type for a dimensionless number with bounds and clear messages."""
-    return quantity("number", None, gt=gt, ge=ge, lt=lt, le=le)
+    return quantity("number", None, gt=gt, ge=ge, lt=lt, le=le, plausible=plausible)
+
+
+def _quantity_info(field) -> QuantityInfo | None:
+    """The QuantityInfo of a pydantic field (its metadata, or inside Optional, Union and Annotated), if any."""
+    for meta in field.metadata:
+        if isinstance(meta, QuantityInfo):
+            return meta
+    pending = [field.annotation]
+    while pending:
+        item = pending.pop()
+        for meta in getattr(item, "__metadata__", ()):
+            if isinstance(meta, QuantityInfo):
+                return meta
+        pending.extend(typing.get_args(item))
+    return None
+
+
+def implausible_values(model: BaseModel, path: str = "") -> list[tuple[str, float, QuantityInfo]]:
+    """The quantities of a validated case whose magnitude lies outside their plausible range.
+
+    Returns
+    -------
+    list of (field path, value in the canonical unit, QuantityInfo)
+        Zero is never implausible (it means "none" wherever a field allows it).
+    """
+    found = []
+    for name, field in type(model).model_fields.items():
+        value = getattr(model, name, None)
+        where = f"{path}.{name}" if path else name
+        if isinstance(value, BaseModel):
+            found += implausible_values(value, where)
+        elif isinstance(value, (list, tuple)):
+            info = _quantity_info(field)
+            for i, item in enumerate(value):
+                if isinstance(item, BaseModel):
+                    found += implausible_values(item, f"{where}[{i}]")
+                elif info is not None and _outside(item, info):
+                    found.append((f"{where}[{i}]", float(item), info))
+        elif isinstance(value, float):
+            info = _quantity_info(field)
+            if info is not None and _outside(value, info):
+                found.append((where, value, info))
+    return found
+
+
+def _outside(value, info: QuantityInfo) -> bool:
+    if info.plausible is None or not isinstance(value, (int, float)) or isinstance(value, bool) or value == 0:
+        return False
+    low, high = info.plausible
+    return not low <= abs(value) <= high
 
 
 Length = quantity("length", "m", gt=0.0)

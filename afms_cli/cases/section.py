@@ -2,10 +2,27 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict
+from typing import Annotated
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict
 
 
 class Section(BaseModel):
     """Base of every case section: unknown keys are errors, values are frozen."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+#: Longest title a file may carry: it is copied into every table's metadata and every plot.
+MAX_TITLE_CHARACTERS = 300
+
+
+def _bounded_title(value):
+    if isinstance(value, str) and len(value) > MAX_TITLE_CHARACTERS:
+        raise ValueError(f"has {len(value):,} characters; a title has at most {MAX_TITLE_CHARACTERS} "
+                         "(put longer notes in YAML comments)")
+    return value
+
+
+#: A file's free-text title (never part of a run's key).
+Title = Annotated[str, BeforeValidator(_bounded_title)]

@@ -33,6 +33,7 @@ from typing import Any, ClassVar, Literal
 from pydantic import Field, TypeAdapter, ValidationError, model_validator
 
 from afms_cli.cases.models import Section
+from afms_cli.cases.section import Title
 from afms_cli.cases.quantities import LengthOrZero, Phase, number, quantity
 
 #: The unit and the bounds of each actuator's values.
@@ -45,6 +46,8 @@ ACTUATORS = {
     "field_angle": Phase,
     "field_strength": quantity("magnetic field", "T", ge=0.0),
 }
+#: Actuators whose non-zero value moves the swimmer (a schedule needs one): head forces, a torque, a field.
+DRIVING = ("acoustic_force", "force_x", "force_y", "torque", "field_strength")
 #: Actuators that are 0 before their first segment (the others need one from period 0).
 ZERO_BEFORE = ("force_x", "force_y", "torque", "field_strength")
 Position = quantity("position", "m", bare_allowed=False)
@@ -122,7 +125,7 @@ class SteerFile(Section):
 
     case_expansions: ClassVar[bool] = False  # no scan/series at its top level (load.format_validation_error)
 
-    title: str | None = None
+    title: Title | None = None
     swimmer: str | dict[str, Any] = Field(title="bar2d case (path relative to this file, or a mapping)")
     periods: int = Field(ge=1, le=100_000, title="acoustic periods to run")
     schedule: list[Segment] = Field(default_factory=list)
@@ -140,22 +143,25 @@ class SteerFile(Section):
             if key in self.numerics:
                 raise ValueError(f"numerics.{key}: the steering file's periods sets the run's length")
         by_actuator: dict[str, list[Segment]] = {}
+        index = {id(segment): i for i, segment in enumerate(self.schedule)}
         for segment in self.schedule:
             by_actuator.setdefault(segment.actuator, []).append(segment)
         for actuator, segments in by_actuator.items():
             ordered = sorted(segments, key=lambda s: s.periods[0])
+            first = f"schedule[{index[id(ordered[0])]}]"
             if ordered[0].periods[0] > 0 and actuator not in ZERO_BEFORE:
-                raise ValueError(f"schedule: {actuator} starts at period {ordered[0].periods[0]:g}; it needs a value "
+                raise ValueError(f"{first}: {actuator} starts at period {ordered[0].periods[0]:g}; it needs a value "
                                  "from period 0")
             for before, after in zip(ordered, ordered[1:]):
+                pair = f"schedule[{index[id(before)]}] and schedule[{index[id(after)]}]"
                 if after.periods[0] < before.periods[1]:
-                    raise ValueError(f"schedule: {actuator} segments [{before.periods[0]:g}, {before.periods[1]:g}] and "
+                    raise ValueError(f"{pair}: {actuator} segments [{before.periods[0]:g}, {before.periods[1]:g}] and "
                                      f"[{after.periods[0]:g}, {after.periods[1]:g}] overlap")
                 if after.periods[0] > before.periods[1]:
-                    raise ValueError(f"schedule: {actuator} has a gap between periods {before.periods[1]:g} and "
+                    raise ValueError(f"{pair}: {actuator} has a gap between periods {before.periods[1]:g} and "
                                      f"{after.periods[0]:g} (segments must follow each other)")
             if ordered[0].periods[0] >= self.periods:
-                raise ValueError(f"schedule: {actuator} starts after the run ends (periods = {self.periods})")
+                raise ValueError(f"{first}: {actuator} starts after the run ends (periods = {self.periods})")
         field = {"field_angle", "field_strength"} & set(by_actuator)
         if field and self.magnet is None:
             raise ValueError(f"schedule: {', '.join(sorted(field))} act on a magnet: give magnet: {{moment, axis}}")
@@ -169,7 +175,11 @@ class SteerFile(Section):
                 if self.magnet is None or self.navigation.field_strength is None:
                     raise ValueError("navigation with actuators acoustic+magnetic needs magnet and "
                                      "navigation.field_strength")
-        elif "acoustic_force" not in by_actuator and not {"force_x", "force_y"} & set(by_actuator):
-            raise ValueError("schedule: nothing propels the swimmer (give acoustic_force, force_x or force_y segments, "
-                             "or navigation)")
+        elif not any(value != 0.0 for actuator in DRIVING for segment in by_actuator.get(actuator, [])
+                     for value in segment.ends()):
+            given = [f"schedule[{i}]" for i, segment in enumerate(self.schedule) if segment.actuator in DRIVING]
+            raise ValueError("schedule: nothing drives the swimmer: " + (
+                f"{', '.join(given)} hold {'it' if len(given) == 1 else 'them'} at 0 throughout" if given else
+                "no acoustic_force, force_x, force_y, torque or field_strength segment") +
+                " (give a force, a torque or a field a non-zero value, or use navigation)")
         return self

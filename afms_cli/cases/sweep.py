@@ -36,6 +36,7 @@ from typing import Any, Literal
 from pydantic import AliasChoices, Field, ValidationError, model_validator
 
 from afms_cli.cases.load import (
+    case_problems,
     _check_path,
     _json_at,
     _scan_readback,
@@ -43,8 +44,10 @@ from afms_cli.cases.load import (
     format_validation_error,
     read_one_case,
     read_yaml,
+    under,
 )
 from afms_cli.cases.models import Section
+from afms_cli.cases.section import Title
 from afms_cli.errors import CaseError
 
 #: Short names of the dimensionless groups (Sec 3.7-3.8) an axis may use.
@@ -139,7 +142,7 @@ class Report(Section):
     log_y: bool = False
     fit: Literal["none", "power_law"] = "none"
     threshold: float | None = None
-    title: str | None = None
+    title: Title | None = None
 
     @model_validator(mode="after")
     def _needs(self):
@@ -147,13 +150,19 @@ class Report(Section):
             raise ValueError("a contour report needs 'y'")
         if self.kind == "band" and self.threshold is None:
             raise ValueError("a band report needs 'threshold' (the value to reach)")
+        if self.colour_range is not None:
+            low, high = self.colour_range
+            if not (math.isfinite(low) and math.isfinite(high)) or not high > low:
+                raise ValueError(f"colour_range [{low:g}, {high:g}] must be [low, high] with high > low")
+            if self.colour == "log" and not low > 0:
+                raise ValueError(f"colour_range [{low:g}, {high:g}]: a log colour scale needs low > 0")
         return self
 
 
 class SweepFile(Section):
     """A sweep file as written (before the base case and the values are normalised)."""
 
-    title: str | None = None
+    title: Title | None = None
     command: str
     base: str | dict
     axes: list[Axis] = Field(default_factory=list)
@@ -238,7 +247,7 @@ class Sweep:
     """
 
     command: str
-    title: str | None
+    title: Title | None
     base_raw: dict
     base: Any
     axes: list[SweepAxis]
@@ -402,8 +411,8 @@ def _validate(model_cls, raw: dict, where: str):
     try:
         return model_cls.model_validate(raw)
     except ValidationError as error:
-        lines = format_validation_error(error, model_cls=model_cls)
-        raise CaseError([f"{where}.{line}" if where else line for line in lines]) from None
+        lines = case_problems(error, raw, model_cls)
+        raise CaseError([under(where, line) if where else line for line in lines]) from None
 
 
 def _validate_with(model_cls, base_normal: dict, overrides: dict, where: str):

@@ -57,13 +57,36 @@ def acoustic_pressure(actuation, fluid) -> float:
     return float(pressure_from_intensity(actuation.intensity, fluid.density, fluid.sound_speed))
 
 
+def plausibility_warnings(case) -> list[ValidityWarning]:
+    """One `implausible_value` warning naming every quantity of a case outside its plausible range.
+
+    The ranges (cases.quantities.PLAUSIBLE_RANGES) are orders of magnitude wide: a value outside them is
+    almost always a unit or an exponent written wrong, but it is not impossible, so the case runs.
+    """
+    from afms_cli.cases.quantities import implausible_values
+
+    found = implausible_values(case)
+    if not found:
+        return []
+    parts = []
+    for path, value, info in found:
+        unit = f" {info.unit}" if info.unit else ""
+        low, high = info.plausible
+        parts.append(f"{path} = {value:.4g}{unit} (plausible {info.kind}: {low:.3g}-{high:.3g}{unit})")
+    return [ValidityWarning("implausible_value", "; ".join(parts) + ": check the value and its unit")]
+
+
 #: Numerical failures inside a solver that become a SolverError naming the case.
-NUMERICAL_FAILURES = (np.linalg.LinAlgError, FloatingPointError, ValueError, ZeroDivisionError)
+NUMERICAL_FAILURES = (np.linalg.LinAlgError, FloatingPointError, OverflowError, ValueError, ZeroDivisionError)
 
 
 @contextlib.contextmanager
-def naming_the_case(command: str, description: str):
+def naming_the_case(command: str, description: str, case=None):
     """Re-raise a solver's failures as one SolverError that ends with the case's parameters.
+
+    Inside it, numpy's overflow, invalid operation and division by zero raise FloatingPointError
+    instead of warning (and of carrying inf or NaN into a result), so they fail the same way. With
+    `case`, a failure also names the case's implausible values (`plausibility_warnings`), the usual cause.
 
     Parameters
     ----------
@@ -71,10 +94,19 @@ def naming_the_case(command: str, description: str):
         'beam1d', 'bar2d', ...
     description : str
         One line of the case's parameters (each solver's `describe`).
+    case : validated case, optional
     """
     try:
-        yield
+        with np.errstate(over="raise", invalid="raise", divide="raise", under="ignore"):  # overflow is a failure
+            yield
     except SolverError as error:
-        raise SolverError(f"{error} [{description}]") from error
+        raise SolverError(f"{error} [{description}]{_implausible(case)}") from error
     except NUMERICAL_FAILURES as error:
-        raise SolverError(f"{command} failed ({type(error).__name__}: {error}) [{description}]") from error
+        raise SolverError(f"{command} failed ({type(error).__name__}: {error}) [{description}]{_implausible(case)}") from error
+
+
+def _implausible(case) -> str:
+    if case is None:
+        return ""
+    found = plausibility_warnings(case)
+    return f"; implausible input: {found[0].message}" if found else ""

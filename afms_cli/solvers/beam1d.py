@@ -27,7 +27,7 @@ from afms_cli.cases.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
 from afms_cli.errors import SolverError
 from afms_cli.physics import cantilever, cauchy_euler, galerkin, propulsion, taper, uniform
 from afms_cli.physics.drag import reynolds_number, rft_drag_coefficients, sphere_drag_coefficient
-from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case, acoustic_pressure
+from afms_cli.solvers.base import PointResult, ValidityWarning, acoustic_pressure, naming_the_case, plausibility_warnings
 from afms_cli.solvers.peaks import locate_peaks
 
 #: Frequencies evaluated at once (bounds memory: chunk x quadrature points complex arrays).
@@ -464,8 +464,10 @@ def solve_point(case: Beam1DCase, progress: Callable[[str], None] = lambda messa
     SolverError
         Naming the case's parameters, if a solve fails or gives non-finite values.
     """
-    with naming_the_case("beam1d", describe(case)):
-        return _solve_point(case, progress)
+    with naming_the_case("beam1d", describe(case), case):
+        result = _solve_point(case, progress)
+    result.warnings.extend(plausibility_warnings(case))
+    return result
 
 
 def _solve_point(case: Beam1DCase, progress: Callable[[str], None]) -> PointResult:

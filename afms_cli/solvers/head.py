@@ -11,7 +11,7 @@ import numpy as np
 from afms_cli.cases.models import HeadCase
 from afms_cli.cases.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
 from afms_cli.physics.acoustics import head_amplitudes, particle_displacement_amplitude
-from afms_cli.solvers.base import PointResult, ValidityWarning, acoustic_pressure
+from afms_cli.solvers.base import PointResult, ValidityWarning, acoustic_pressure, plausibility_warnings
 
 #: The head is a particle of the acoustic field while its radius is below this fraction of the wavelength.
 PARTICLE_BOUND = 0.1
@@ -63,4 +63,4 @@ def solve_point(case: HeadCase, progress=lambda message: None) -> PointResult:
             warnings.append(ValidityWarning(
                 "acoustic_particle", f"head radius {case.head.radius:.3g} m exceeds {PARTICLE_BOUND} of the acoustic "
                 f"wavelength ({wavelength:.3g} m): the head no longer moves as a fluid particle (Sec 3.2)"))
-    return PointResult(summary=summary, tables=tables, warnings=warnings)
+    return PointResult(summary=summary, tables=tables, warnings=warnings + plausibility_warnings(case))

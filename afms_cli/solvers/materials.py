@@ -51,6 +51,9 @@ QUANTITIES = ("storage", "loss")
 MIN_DEGREE, MAX_DEGREE = 1, 8
 #: Fewest distinct temperatures: two only fix one shift difference, not both C1 and C2.
 MIN_TEMPERATURES = 3
+#: Fewest distinct frequencies in one temperature's sweep: the shift between two neighbouring sweeps is
+#: fitted with a cubic (PAIR_DEGREE) through both, and two points per sweep fit a cubic at any shift.
+MIN_SWEEP_FREQUENCIES = 3
 #: Lower bound of C2 above max(T0 - T) of the data, K (keeps C2 + T - T0 >= this at every temperature).
 C2_MARGIN_K = 1.0
 #: Relative and absolute tolerances (ftol, xtol, gtol) of every least_squares pass.
@@ -220,8 +223,9 @@ def _check_inputs(temperature_C, frequency_Hz, storage_modulus_Pa, tan_delta, re
         raise ValueError(f"DMA data: {n} points are too few for degree {degree} with {temperatures.size} "
                          f"temperatures ({parameters} parameters)")
     for T in temperatures:
-        if np.unique(arrays["frequency_Hz"][arrays["temperature_C"] == T]).size < 2:
-            raise ValueError(f"DMA data: the sweep at {T:g} degC needs at least 2 distinct frequencies")
+        if np.unique(arrays["frequency_Hz"][arrays["temperature_C"] == T]).size < MIN_SWEEP_FREQUENCIES:
+            raise ValueError(f"DMA data: the sweep at {T:g} degC needs at least {MIN_SWEEP_FREQUENCIES} distinct "
+                             "frequencies (with two, a curve fits its points at any shift)")
     C2_lower = float(np.max(reference_C - temperatures)) + C2_MARGIN_K
     C2_lower = max(C2_lower, C2_MARGIN_K)  # C2 > 0 even when every temperature is above T0
     if C_start is not None:
