@@ -1,23 +1,23 @@
-"""bar2d plots: trajectory.png and speed.png from small fake run folders (no solver runs), and from a real
-run folder when one is at hand."""
+"""bar2d plots: trajectory.png and speed.png from small fake run folders (no solver runs), and from the run
+folder of a small real two-series run."""
 
 from __future__ import annotations
 
-import json
+import copy
 import math
-import shutil
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
+from afms_cli import api
 from afms_cli.plots import bar2d
 from afms_cli.plots.bar2d import plot_run
+from tests.conftest import CONFIGS
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-#: A real two-series run (`afms bar2d configs/fig4-2.yaml --runs /tmp/r`), used only when present.
-REAL_RUN = Path("/tmp/r/bar2d/e78fe2171cee71e3")
 
 BARS, BAR_UM, SAMPLES, INSTANTS = 4, 10.0, 16, 4
 
@@ -153,11 +153,15 @@ def test_zoom_only_when_the_path_dwarfs_the_swimmer():
     assert len(bar2d._zoom_boxes(np.array([-500.0, -20, 50, 20]), apart, swimmer)) == 2
 
 
-@pytest.mark.skipif(not REAL_RUN.is_dir(), reason="no real bar2d run folder at hand")
 def test_real_run_folder(tmp_path):
-    folder = tmp_path / "run"
-    shutil.copytree(REAL_RUN, folder)
+    """The Fig 4-2 case (two series: both second-moment conventions), coarse: 6 bars, 4 periods, its
+    force given instead of solved for the target amplitude (about a second, most of it drawing)."""
+    case = yaml.safe_load((CONFIGS / "fig4-2.yaml").read_text())
+    case["actuation"].pop("target_y0a")
+    case["numerics"] = {"bars": 6, "periods": 4, "velocity_periods": 2}
+    run = api.bar2d(copy.deepcopy(case), runs_root=tmp_path)
+    assert run.summary["plots"] == ["trajectory.png", "speed.png"]
+    folder = run.run_dir
     for stale in folder.glob("*.png"):
         stale.unlink()
-    summary = json.loads((folder / "summary.json").read_text())
-    _assert_pngs(folder, plot_run(folder, summary))
+    _assert_pngs(folder, plot_run(folder, run.summary))

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from afms_cli.plots.common import display_unit, figure, legend_if_labelled, save
+from afms_cli.plots.common import display_unit, figure, legend_if_labelled, save, set_title
 from afms_cli.store import read_table
 
 #: Most per-period lines in speed.png; a scan with more points plots V_ave against the scanned value.
@@ -292,7 +292,8 @@ def _trajectory(folder: Path, trajectory, centreline, result: dict) -> str:
     if n:
         axes[0].set_title("whole trajectory", fontsize=8)
 
-    # legend: one entry per line, with its V_ave and y0a when there are several
+    # legend: one entry per line, with its V_ave and y0a when there are several; for one line, what the
+    # thin path and the thick shapes are
     handles, labels = [], []
     for key in colours:
         label = _label(key, result)
@@ -303,6 +304,14 @@ def _trajectory(folder: Path, trajectory, centreline, result: dict) -> str:
             label += f": V_ave = {point['V_ave_um_s']:.4g} um/s, y0a = {point.get('y0a_um', float('nan')):.3g} um"
         handles.append(axes[0].plot([], [], color=colours[key], lw=1.4)[0])
         labels.append(label)
+    if not handles and colours:
+        colour = next(iter(colours.values()))
+        end = "head centre" if any(radii.values()) else "driven end"
+        handles.append(axes[0].plot([], [], color=colour, lw=0.8)[0])
+        labels.append(f"path of the {end}")
+        if shapes:
+            handles.append(axes[0].plot([], [], color=colour, lw=1.4)[0])
+            labels.append("centreline in the last period" + (" (with the head)" if any(radii.values()) else ""))
     if handles:
         columns = 1 if len(handles) > 3 or max(len(label) for label in labels) > 40 else len(handles)
         fig.legend(handles, labels, loc="outside lower center", ncol=columns, fontsize=7, frameon=False)
@@ -351,15 +360,14 @@ def _speed(folder: Path, periods, result: dict) -> str:
         speeds.append(speed)
     if speeds and min(speeds) > 0 and (periods["V_um_s"] > 0).all() and max(speeds) / min(speeds) > 5:
         ax.set_yscale("log")  # lines an order of magnitude apart: each one's variation stays visible
-    if len(lines) > MAX_LINES:
-        ax.set_title(f"first {MAX_LINES} of {len(lines)} lines", fontsize=8, loc="right")
     window = int(result.get("velocity_periods") or 1)
     ax.set_xlabel("period")
     ax.set_ylabel("speed over the period (um/s)")
     if ax.get_yscale() == "linear":
         ax.set_ylim(bottom=min(0.0, ax.get_ylim()[0]))
     legend_if_labelled(ax, fontsize=7)
-    ax.set_title(f"Speed per period; dashed: V_ave over the last {window} periods (shaded)", fontsize=9, loc="left")
+    set_title(ax, f"Speed per period; dashed: V_ave over the last {window} periods (shaded)",
+              [f"first {MAX_LINES} of {len(lines)} lines" if len(lines) > MAX_LINES else None])
     return save(fig, folder, "speed.png")
 
 
@@ -387,5 +395,5 @@ def _speed_scan(folder: Path, result: dict) -> str:
     ax.set_xlabel(f"{result.get('scan_parameter') or 'scan value'}" + (f" ({unit})" if unit else ""))
     ax.set_ylabel(f"V_ave over the last {result.get('velocity_periods', '?')} periods (um/s)")
     legend_if_labelled(ax, fontsize=8)
-    ax.set_title(f"Terminal speed over {len(points)} scan points", fontsize=9)
+    set_title(ax, f"Terminal speed V_ave against {result.get('scan_parameter') or 'the scan'} ({len(points)} points)")
     return save(fig, folder, "speed.png")

@@ -9,6 +9,9 @@
 * deviation.png: each model's V_model / V_exp - 1 at every measured row, with the thesis's 30 % and 50 %
   bands (Sec 5.5).
 * calibration.png (Fig 5-13): head amplitude against voltage, the points and the fitted lines.
+
+The figures are matplotlib Figures made by plots.common.figure (no pyplot: nothing stays open in its
+figure registry, and savefig renders through the Agg canvas).
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from afms_cli.plots.common import figure, legend_if_labelled, save
+from afms_cli.plots.common import figure, legend_if_labelled, save, set_title
 from afms_cli.store import read_table
 
 #: Most (swimmer, frequency) panels of velocity.png.
@@ -43,15 +46,15 @@ def plot_run(folder: Path, summary: dict) -> list[str]:
 
 
 def _master_curves(folder: Path, result: dict) -> str:
-    import matplotlib.pyplot as plt
+    from matplotlib import colormaps
 
     points = read_table(folder / "dma_points.parquet")
     curve = read_table(folder / "master_curve.parquet")
     shifts = read_table(folder / "shift_factors.parquet")
     factor = result.get("iet_factor", 1.0)
-    fig, axes = plt.subplots(1, 3, figsize=(13.5, 4.2), constrained_layout=True)
+    fig, axes = figure(13.5, 4.2, ncols=3)
     temperatures = sorted(points["T_C"].unique())
-    colours = plt.cm.viridis(np.linspace(0, 1, len(temperatures)))
+    colours = colormaps["viridis"](np.linspace(0, 1, len(temperatures)))
     for T, colour in zip(temperatures, colours):
         group = points[points["T_C"] == T]
         axes[0].loglog(group["reduced_f_Hz"], group["E_storage_Pa"] * factor, "o", ms=3, color=colour, label=f"{T:g} C")
@@ -61,7 +64,8 @@ def _master_curves(folder: Path, result: dict) -> str:
     T0 = result.get("reference_temperature_C", 25.0)
     axes[0].set(xlabel=f"reduced frequency a_T f at T0 = {T0:g} C (Hz)", ylabel="storage modulus E (Pa)",
                 title="E" + (f" (DMA x {factor:.3g}, IET anchor)" if factor != 1.0 else ""))
-    axes[1].set(xlabel="reduced frequency a_T f (Hz)", ylabel="loss factor gamma = tan delta", title="loss factor")
+    axes[1].set(xlabel="reduced frequency a_T f (Hz)", ylabel="loss factor gamma = tan delta",
+                title="loss factor (colours: temperatures as in E)")
     axes[0].legend(fontsize=7, ncol=2)
     axes[2].plot(shifts["T_C"], shifts["lg_aT_free"], "o", label="free shift per temperature")
     grid = np.linspace(shifts["T_C"].min(), shifts["T_C"].max(), 200)
@@ -69,6 +73,7 @@ def _master_curves(folder: Path, result: dict) -> str:
     axes[2].plot(grid, -C1 * (grid - T0) / (C2 + grid - T0), "k-", label=f"WLF C1 = {C1:.3g}, C2 = {C2:.3g}")  # Eq 5.3
     axes[2].set(xlabel="temperature T (C)", ylabel="lg a_T", title="shift factors (Eq 5.3)")
     axes[2].legend(fontsize=8)
+    fig.suptitle("DMA master curves and WLF shift factors (Sec 5.2, Figs 5-8 to 5-11)", fontsize=10)
     return save(fig, folder, "master_curves.png")
 
 
@@ -79,13 +84,11 @@ def _x_axis(predictions) -> tuple[str, str]:
 
 
 def _velocity(folder: Path) -> str:
-    import matplotlib.pyplot as plt
-
     predictions = read_table(folder / "predictions.parquet")
     curves = read_table(folder / "curves.parquet") if (folder / "curves.parquet").is_file() else None
     x, label = _x_axis(predictions)
     groups = list(dict.fromkeys(zip(predictions["swimmer"], predictions["f_Hz"])))[:MAX_PANELS]
-    fig, axes = plt.subplots(1, len(groups), figsize=(5.6 * len(groups), 4.4), squeeze=False, constrained_layout=True)
+    fig, axes = figure(5.6 * len(groups), 4.4, ncols=len(groups), squeeze=False)
     models = list(dict.fromkeys(predictions["model"]))
     for ax, (swimmer, frequency) in zip(axes[0], groups):
         here = predictions[(predictions["swimmer"] == swimmer) & (predictions["f_Hz"] == frequency)]
@@ -110,8 +113,10 @@ def _velocity(folder: Path) -> str:
                     drawn = True
             # without a curve, the predictions themselves are joined
             ax.plot(mine[x], mine["V_model_um_s"], "^" if drawn else "^-", color=f"C{i}", ms=5, label=model)
-        ax.set(xlabel=label, ylabel="terminal velocity (um/s)", title=f"{swimmer}, {frequency:g} Hz")
+        ax.set(xlabel=label, ylabel="terminal velocity V (um/s)")
+        set_title(ax, f"swimmer {swimmer} at {frequency:g} Hz", loc="center")
         legend_if_labelled(ax, fontsize=8)
+    fig.suptitle("Terminal velocity: experiments against the models (Sec 3.9, Chapter 5)", fontsize=10)
     return save(fig, folder, "velocity.png")
 
 

@@ -26,6 +26,8 @@ MAX_PANELS = 12
 LOG_RATIO = 20.0
 #: Fewest solves of one case for a V(K) plot without a scan.
 MIN_CURVE_SOLVES = 3
+#: Axis labels of the regressors (all dimensionless, cases/fitk.py).
+REGRESSORS = {"alpha": "alpha = W_y / L", "lambda": "taper lambda", "beta": "beta = mu f / E"}
 
 
 def plot_run(folder: Path, summary: dict) -> list[str]:
@@ -75,7 +77,7 @@ def _k_scan(folder: Path, result: dict) -> str | None:
     if speeds.min() > 0 and speeds.max() / speeds.min() > LOG_RATIO:
         ax.set_yscale("log")
         error_ax.set_yscale("log")
-    ax.set_xlabel("K")
+    ax.set_xlabel("CRFT factor K")
     ax.set_ylabel("V_ave (um/s)")
     error_ax.set_ylabel("|V_CRFT / V_FSI - 1| (%)")
     ax.set_title(f"V_CRFT(K) against FSI (drag crft, second moment {result.get('second_moment') or '-'})")
@@ -101,13 +103,14 @@ def _regression(folder: Path, result: dict) -> str:
         ax.plot(mine["x"], mine["K"], "o", ms=4, label="K values")
         curve = curves[curves["name"] == entry["name"]]
         ax.plot(curve["x"], curve["K"], "-", label=f"{entry['form']} fit, R^2 = {entry['r_squared']:.4g}")
-        unit = "" if entry["scale"] == 1 else f" / {entry['scale']:g}"
-        ax.set_xlabel(f"{entry['x']}{unit}")
-        ax.set_ylabel("K")
+        scale = "" if entry["scale"] == 1 else f" ({entry['scale']:g})"  # beta in units of 1e-6 (Table 4-1)
+        ax.set_xlabel(REGRESSORS.get(entry["x"], entry["x"]) + scale)
+        ax.set_ylabel("CRFT factor K")
         ax.set_title(entry["name"], fontsize=9)
         legend_if_labelled(ax, fontsize=7)
     for ax in axes[len(entries):]:
         ax.set_visible(False)
+    fig.suptitle("K regressions (Table 4-1, Figs 4-9 to 4-13)", fontsize=10)
     return save(fig, folder, "k_regression.png")
 
 
@@ -118,7 +121,7 @@ def _per_bar(folder: Path) -> str:
         ax.plot(group["bar"], group["K_direct"], "o-", ms=3, color=f"C{i}", label=f"{case}: direct-K (per bar)")
         ax.axhline(group["K_effective"].iloc[0], color=f"C{i}", ls="--", label=f"{case}: effective K (fitted)")
     ax.set_xlabel("bar (1 = at the head)")
-    ax.set_ylabel("K")
+    ax.set_ylabel("CRFT factor K")
     ax.set_title("Direct-K and effective-K (Sec 4.6, Fig 4-12)")
     legend_if_labelled(ax, fontsize=8)
     return save(fig, folder, "k_per_bar.png")
@@ -144,4 +147,5 @@ def _trajectories(folder: Path) -> str:
         error_ax.set_xlabel("t (periods)")
         error_ax.set_ylabel("|r_CRFT - r_FSI| / L (%)")
         error_ax.set_title(f"{case}: position error", fontsize=9)
+    fig.suptitle("Head paths: FSI against the CRFT bar-joint model (Figs 4-14 to 4-19)", fontsize=10)
     return save(fig, folder, "trajectory_comparison.png")

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from afms_cli.plots.common import figure, legend_if_labelled, save
+from afms_cli.plots.common import figure, legend_if_labelled, save, set_title
 from afms_cli.store import read_table
 
 #: Heading arrows drawn along the path.
@@ -46,9 +46,10 @@ def _heading(folder: Path) -> str:
     if "field_angle_deg" in trajectory:
         ax.plot(trajectory["period"], np.unwrap(np.radians(trajectory["field_angle_deg"])) * 180 / np.pi, "-.",
                 color="C2", label="magnetic field")
-    ax.set_xlabel("t (acoustic periods)")
+    ax.set_xlabel("t (periods)")
     ax.set_ylabel("angle from x (deg)")
     legend_if_labelled(ax, fontsize=8)
+    set_title(ax, "Swimmer heading and the commanded actuation angles (Sec 4.8, Fig 4-20)")
     return save(fig, folder, "heading.png")
 
 
@@ -73,12 +74,18 @@ def _path(folder: Path, summary: dict) -> str:
         if radius:
             from matplotlib.patches import Circle
 
-            for x, y in zip(waypoints["x_um"], waypoints["y_um"]):
-                ax.add_patch(Circle((x, y), radius, fill=False, ls=":", color="k", lw=0.8))
+            for i, (x, y) in enumerate(zip(waypoints["x_um"], waypoints["y_um"])):
+                ax.add_patch(Circle((x, y), radius, fill=False, ls=":", color="k", lw=0.8,
+                                    label=None if i else f"arrival radius {radius:.3g} um"))
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (um)")
     ax.set_ylabel("y (um)")
     legend_if_labelled(ax, fontsize=8)
+    result = summary["result"]
+    notes = [f"path length {result['path_length_um']:.4g} um" if result.get("path_length_um") is not None else None]
+    if result.get("waypoints_reached") is not None and result.get("waypoints"):
+        notes.append(f"waypoints reached: {result['waypoints_reached']} of {result['waypoints']}")
+    set_title(ax, "Head path (Sec 4.8, Figs 4-21, 4-23)", notes)
     return save(fig, folder, "path.png")
 
 
@@ -90,15 +97,16 @@ def _animation(folder: Path) -> str:
     trajectory = read_table(folder / "trajectory.parquet")
     fig, ax = figure(5.0, 5.0)
     FigureCanvasAgg(fig)
-    ax.plot(trajectory["x_um"], trajectory["y_um"], "-", color="0.7", lw=0.6)
+    ax.plot(trajectory["x_um"], trajectory["y_um"], "-", color="0.7", lw=0.6, label="head path")
     pad = 0.1 * max(np.ptp(frames["x_um"]), np.ptp(frames["y_um"]), 1.0)
     ax.set_xlim(frames["x_um"].min() - pad, frames["x_um"].max() + pad)
     ax.set_ylim(frames["y_um"].min() - pad, frames["y_um"].max() + pad)
     ax.set_aspect("equal")
     ax.set_xlabel("x (um)")
     ax.set_ylabel("y (um)")
-    (line,) = ax.plot([], [], "-", color="C0", lw=2)
-    (head,) = ax.plot([], [], "o", color="C3", ms=5)
+    (line,) = ax.plot([], [], "-", color="C0", lw=2, label="centreline")
+    (head,) = ax.plot([], [], "o", color="C3", ms=5, label="head")
+    legend_if_labelled(ax, fontsize=7, loc="upper right")
     label = ax.set_title("")
     groups = [group for _, group in frames.groupby("frame")]
 

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from afms_cli.plots.common import display_unit, figure, legend_if_labelled, save
+from afms_cli.plots.common import column_label, display_unit, figure, legend_if_labelled, save, set_title
 from afms_cli.store import read_table, read_table_metadata
 
 #: The sweep table of a run folder.
@@ -183,19 +183,19 @@ def _curves(table, x: str, value: str, lines: str | None) -> tuple[list, int, bo
     return curves, count, reduced
 
 
-def _note(ax, count: int, reduced: bool) -> None:
-    """A small note on the plot when lines were dropped or points were reduced to their maximum."""
+def _notes(count: int, reduced: bool) -> list[str]:
+    """Notes for the title when lines were dropped or points were reduced to their maximum."""
     notes = []
     if count > MAX_CURVES:
         notes.append(f"{MAX_CURVES} of {count} lines")
     if reduced:
         notes.append("max over the other axes")
-    if notes:
-        ax.set_title("; ".join(notes), fontsize=8, loc="right")
+    return notes
 
 
-def _title(ax, spec: dict, default: str) -> None:
-    ax.set_title(spec.get("title") or default, fontsize=9, loc="left")
+def _title(ax, spec: dict, default: str, notes=()) -> None:
+    """The report's title (or the default), its notes on a line below (plots.common.set_title)."""
+    set_title(ax, spec.get("title") or default, notes)
 
 
 def _positive(values: np.ndarray) -> np.ndarray:
@@ -286,7 +286,7 @@ def _contour(folder: Path, name: str, table, units: dict, x: str, y: str, value:
         if log:
             pv = _positive(pv)
         mesh = ax.scatter(px, py, c=np.ma.masked_invalid(pv), cmap=cmap, norm=norm, s=25)
-    fig.colorbar(mesh, ax=ax, label=value, extend="min" if log else "neither")
+    fig.colorbar(mesh, ax=ax, label=column_label(value), extend="min" if log else "neither")
     if x_ticks is not None:
         ax.set_xticks(xs, x_ticks)
     if y_ticks is not None:
@@ -296,8 +296,7 @@ def _contour(folder: Path, name: str, table, units: dict, x: str, y: str, value:
     ax.set_xlabel(_label(x, x_unit))
     ax.set_ylabel(_label(y, y_unit))
     shown = f"; white: below {norm.vmin:.3g}, zero or no value" if log and norm is not None else ""
-    _title(ax, spec, f"{value} over {x} and {y}{shown}")
-    _note(ax, 0, reduced)
+    _title(ax, spec, f"{value} over {x} and {y}{shown}", _notes(0, reduced))
     return save(fig, folder, name)
 
 
@@ -309,7 +308,8 @@ def _lines(folder: Path, name: str, table, units: dict, spec: dict) -> str | Non
     curves, count, reduced = _curves(table, x, value, lines)
     fig, ax = figure()
     x_unit = _draw_curves(ax, curves, x, lines, units, bool(spec.get("log_y")))
-    return _finish(fig, ax, folder, name, spec, x, x_unit, value, f"{value} against {x}", count, reduced)
+    default = f"{value} against {x}" + (f", one line per {lines}" if lines is not None else "")
+    return _finish(fig, ax, folder, name, spec, x, x_unit, value, default, count, reduced)
 
 
 def _finish(fig, ax, folder: Path, name: str, spec: dict, x: str, x_unit: str, value: str, default_title: str,
@@ -317,10 +317,9 @@ def _finish(fig, ax, folder: Path, name: str, spec: dict, x: str, x_unit: str, v
     """Scales, labels, legend, title and note of a plot of `value` against x; saves it."""
     _set_scales(ax, bool(spec.get("log_x")), bool(spec.get("log_y")))
     ax.set_xlabel(_label(x, x_unit))
-    ax.set_ylabel(value)
+    ax.set_ylabel(column_label(value))
     legend_if_labelled(ax, fontsize=7)
-    _title(ax, spec, default_title)
-    _note(ax, count, reduced)
+    _title(ax, spec, default_title, _notes(count, reduced))
     return save(fig, folder, name)
 
 
@@ -376,14 +375,13 @@ def _maximum(folder: Path, name: str, table, units: dict, spec: dict, reduction:
     if log_y:
         ax.set_yscale("log")
     ax.set_xlabel(_label(x, x_unit))
-    ax.set_ylabel(f"max {value}")
+    ax.set_ylabel(f"max {column_label(value)}")
     legend_if_labelled(ax, fontsize=7)
     default = f"Largest {value} over the other axes against {x}"
     spread = [item["spread"] for item in reduction.get("spread", []) or [] if item.get("spread") is not None]
     if spread:
         default += f"\nspread across lines (max - min) / mean: up to {100 * max(spread):.3g} %"
-    _title(ax, spec, default)
-    _note(ax, len(keys), False)
+    _title(ax, spec, default, _notes(len(keys), False))
     return save(fig, folder, name)
 
 
@@ -409,8 +407,9 @@ def _band(folder: Path, name: str, table, units: dict, spec: dict, reduction: di
         where = "" if widest.get("line") is None or lines is None else f" ({_line_label(lines, widest['line'], units)})"
         ax.axvspan(low, high, color="tab:green", alpha=0.15, lw=0,
                    label=f"widest band {low:.4g}-{high:.4g}" + (f" {x_unit}" if x_unit else "") + where)
+    per_line = f", one line per {lines}" if lines is not None else ""
     return _finish(fig, ax, folder, name, spec, x, x_unit, value,
-                   f"{value} against {x}: band where it reaches the threshold", count, reduced)
+                   f"{value} against {x}{per_line}: band where it reaches the threshold", count, reduced)
 
 
 def _band_edges(folder: Path, name: str, units: dict, spec: dict, reduction: dict) -> str | None:
@@ -481,8 +480,8 @@ def _history(folder: Path, history, case: dict, result: dict) -> str | None:
     if "mean" in history.columns:
         ax.plot(history["generation"], history["mean"].astype(float), ".--", ms=3, lw=1.0, label="population mean")
     ax.set_xlabel("generation")
-    ax.set_ylabel(objective)
+    ax.set_ylabel(column_label(objective))
     legend_if_labelled(ax, fontsize=8)
     sense = "maximise" if optimise.get("maximise") else ("minimise" if optimise.get("minimise") else "optimise")
-    ax.set_title(f"Optimisation ({sense} {objective}): convergence", fontsize=9, loc="left")
+    set_title(ax, f"Optimisation ({sense} {objective}): convergence")
     return save(fig, folder, "optimisation-history.png")

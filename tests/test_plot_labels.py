@@ -1,0 +1,511 @@
+"""Every plot of every command is labelled (issue #14): axis labels with units, a title, a legend where
+several labelled series are drawn, labelled colour bars.
+
+For each command of the registry that draws plots, small fast cases are run into tmp_path with the
+command's plot function wrapped (_record_plots): while it draws, Figure.savefig records each figure
+before saving it, and an exception is kept, so a plotting error fails the test instead of becoming the
+run's progress warning. Every recorded figure is then checked (figure_problems). A command added to the
+registry with a `plot` and no case here fails at once, naming what to add.
+
+The unit check is a heuristic on the label's text (DIMENSIONAL_WORDS, UNIT_TOKENS): a label naming a
+dimensional quantity must end its unit in brackets; a named group or a ratio ('X = x / L') is taken as
+dimensionless; a result column's raw name ('v_um_s') is never a label. Twin axes and colour bars are
+found through matplotlib's `_twinned_axes` and `_colorbar` attributes (matplotlib 3.x).
+"""
+
+from __future__ import annotations
+
+import copy
+import importlib
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from afms_cli import api
+from afms_cli.registry import SOLVERS
+from tests.conftest import CONFIGS, INITIAL_SWIMMER, SEC39_SWIMMER, SEED
+
+#: The commands that draw plots.
+PLOTTING = sorted(name for name, entry in SOLVERS.items() if entry.plot)
+
+#: Words naming a dimensional quantity: a label holding one must give its unit in brackets.
+DIMENSIONAL_WORDS = ("velocity", "speed", "frequency", "amplitude", "length", "modulus", "pressure", "temperature",
+                     "viscosity", "force", "voltage", "radius", "heave", "angle", "heading", "time", "position",
+                     "distance", "width", "diameter", "density", "x", "y", "t", "f", "v", "vpp", "y0a", "a_acou")
+#: A result column written as its name, unit suffix included ('v_um_s', 'y0a_m', 'F_a_N'): not a label.
+RAW_COLUMN = re.compile(r"_(um_s|m_s|um|nm|m|hz|pa|n|s|deg|rad|1e6)$", re.IGNORECASE)
+#: Tokens a bracketed unit may be made of (besides numbers and exponents such as 1e-6).
+UNIT_TOKENS = {"nm", "um", "mm", "m", "s", "ms", "us", "hz", "khz", "mhz", "pa", "kpa", "mpa", "gpa", "n", "un", "mn",
+               "nn", "deg", "rad", "v", "c", "%", "kg", "w", "cm", "t", "mt", "a", "periods", "j", "1"}
+
+
+# ------------------------------------------------------------------------------------------ the checker
+
+
+def _words(text: str) -> set[str]:
+    return {word for word in re.split(r"[^a-z0-9_]+", text.lower().replace(".", " ")) if word}
+
+
+def _unit_problem(label: str) -> str | None:
+    """Why a label of a dimensional quantity lacks its unit (None when it is fine)."""
+    bare = label.strip()
+    if RAW_COLUMN.search(bare):
+        return f"{bare!r} is a column name, not a label with its unit in brackets"
+    brackets = re.findall(r"\(([^()]*)\)", bare)
+    if brackets:
+        tokens = [token for token in re.split(r"[\s/*^·]+", brackets[-1].lower()) if token]
+        if all(token in UNIT_TOKENS or re.fullmatch(r"[-+]?\d+(\.\d+)?(e[-+]?\d+)?", token) for token in tokens):
+            return None
+    if " = " in bare or " / " in bare:  # a named group or a ratio ('X = x / L', 'beta = mu f / E'): dimensionless
+        return None
+    dimensional = sorted(_words(bare) & set(DIMENSIONAL_WORDS))
+    if dimensional:
+        return f"{bare!r} names a dimensional quantity ({', '.join(dimensional)}) without its unit in brackets"
+    return None
+
+
+def _has_data(ax) -> bool:
+    return bool(ax.lines or ax.collections or ax.images or ax.patches or ax.containers)
+
+
+def _twins(ax, axes) -> list:
+    """The axes drawn over the same area as `ax` (twinx/twiny partners)."""
+    return [other for other in axes if other is not ax and other in ax._twinned_axes.get_siblings(ax)]
+
+
+def _titles(ax) -> list[str]:
+    return [ax.get_title(loc) for loc in ("center", "left", "right") if ax.get_title(loc).strip()]
+
+
+def _data_lines(ax) -> list:
+    """The lines drawn in data coordinates with more than one point (not axhline/axvline references)."""
+    return [line for line in ax.lines if line.get_transform() == ax.transData and np.size(line.get_xdata()) > 1]
+
+
+def figure_problems(fig, name: str) -> list[str]:
+    """Everything unlabelled in one figure, as readable sentences (empty when all is labelled)."""
+    problems = []
+    suptitle = fig._suptitle.get_text().strip() if fig._suptitle is not None else ""
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    any_legend = bool(fig.legends) or any(ax.get_legend() is not None for ax in axes)
+    for index, ax in enumerate(axes):
+        where = f"{name} axes {index}"
+        colorbar = getattr(ax, "_colorbar", None)
+        if colorbar is not None:
+            label = colorbar.ax.get_ylabel() if colorbar.orientation == "vertical" else colorbar.ax.get_xlabel()
+            if not label.strip():
+                problems.append(f"{where}: colour bar without a label")
+            elif (problem := _unit_problem(label)) is not None:
+                problems.append(f"{where}: colour bar {problem}")
+            continue
+        if not _has_data(ax):
+            continue
+        twins = _twins(ax, axes)
+        xlabel = ax.get_xlabel() or next((t.get_xlabel() for t in twins if t.get_xlabel()), "")
+        ylabel = ax.get_ylabel() or next((t.get_ylabel() for t in twins if t.get_ylabel()), "")
+        labels = ax.get_legend_handles_labels()[1]
+        for axis, label in (("x", xlabel), ("y", ylabel)):
+            if not label.strip():
+                problems.append(f"{where}: no {axis} label")
+            elif label in labels:  # a loop variable over the curves' labels overwrote the axis label
+                problems.append(f"{where}: {axis} label {label!r} is a legend entry, not the axis quantity")
+            elif (problem := _unit_problem(label)) is not None:
+                problems.append(f"{where}: {axis} label {problem}")
+        if not (_titles(ax) or any(_titles(t) for t in twins) or suptitle):
+            problems.append(f"{where}: no title (on the axes or the figure)")
+        legends = [ax.get_legend()] + [t.get_legend() for t in twins] + list(fig.legends)
+        if len(labels) > 1 and not any(legend is not None for legend in legends):
+            problems.append(f"{where}: {len(labels)} labelled series and no legend")
+        if len(_data_lines(ax)) > 1 and not labels and not any_legend:
+            problems.append(f"{where}: {len(_data_lines(ax))} lines drawn, none labelled, no legend")
+    return problems
+
+
+def test_the_checker_finds_what_is_missing():
+    """The checker itself: each kind of omission is found, and a labelled figure passes."""
+    from matplotlib.figure import Figure
+
+    fig = Figure()
+    ax = fig.subplots()
+    ax.plot([0, 1], [0, 1], label="a")
+    ax.plot([0, 1], [1, 0], label="b")
+    ax.set_xlabel("frequency f")
+    found = figure_problems(fig, "bad.png")
+    assert any("no y label" in p for p in found)
+    assert any("no title" in p for p in found)
+    assert any("no legend" in p for p in found)
+    assert any("without its unit" in p for p in found)
+    ax.set(xlabel="frequency f (MHz)", ylabel="v_um_s")
+    assert any("column name" in p for p in figure_problems(fig, "bad.png"))
+    ax.set(ylabel="b")
+    assert any("is a legend entry" in p for p in figure_problems(fig, "bad.png"))
+    ax.set(ylabel="terminal velocity (um/s)", title="labelled")
+    ax.legend()
+    mesh = ax.pcolormesh(np.arange(3), np.arange(3), np.ones((2, 2)))
+    fig.colorbar(mesh, ax=ax)
+    assert figure_problems(fig, "bar.png") == ["bar.png axes 1: colour bar without a label"]
+    fig.axes[1].set_ylabel("V_cs (1e-6)")
+    assert figure_problems(fig, "good.png") == []
+    for fine in ("x (um)", "X = x / L", "V_cs (1e-6)", "S_p", "K", "period", "lg a_T", "t (periods)",
+                 "|V_CRFT / V_FSI - 1| (%)", "groups.omega_ns", "flagellum.length (um)", "angle from x (deg)"):
+        assert _unit_problem(fine) is None, fine
+    for bad in ("terminal velocity", "x", "amplitude (best point)", "y0a_um", "V_cs_1e6", "flagellum.length"):
+        assert _unit_problem(bad) is not None, bad
+
+
+# ------------------------------------------------------------------------------------------ cheap cases
+
+
+def _write(folder: Path, name: str, content) -> Path:
+    path = folder / name
+    path.write_text(content if isinstance(content, str) else yaml.safe_dump(content, sort_keys=False))
+    return path
+
+
+def _head_band(tmp_path):
+    return api.head({"fluid": {"viscosity": "0.01 Pa*s"}, "head": {"radius": "25 um"},
+                     "actuation": {"band": {"start": "0.75 MHz", "stop": "3.75 MHz", "points": 31},
+                                   "intensity": "0.125 W/cm^2", "head_motion": "droplet-phi90"},
+                     "series": [{"label": "I = 0.125 W/cm^2", "set": {"actuation.intensity": "0.125 W/cm^2"}},
+                                {"label": "I = 3 W/cm^2", "set": {"actuation.intensity": "3 W/cm^2"}}]},
+                    runs_root=tmp_path)
+
+
+def _head_scan(tmp_path):
+    """Fig 3-7's pressure scan, its two series at two frequencies."""
+    return api.head({"fluid": {"viscosity": "0.01 Pa*s"}, "head": {"radius": "25 um"},
+                     "actuation": {"frequency": "0.75 MHz", "pressure": "60 kPa", "head_motion": "droplet-phi90"},
+                     "scan": {"parameter": "actuation.pressure",
+                              "values": {"start": "60 kPa", "stop": "300 kPa", "num": 5}},
+                     "series": [{"label": "f = 0.75 MHz", "set": {"actuation.frequency": "0.75 MHz"}},
+                                {"label": "f = 3.75 MHz", "set": {"actuation.frequency": "3.75 MHz"}}]},
+                    runs_root=tmp_path)
+
+
+def _beam1d_one_frequency(tmp_path):
+    case = copy.deepcopy(SEC39_SWIMMER)
+    case["numerics"] = {"modes": 8, "transient": {"periods": 3, "samples_per_period": 16}}
+    return api.beam1d(case, runs_root=tmp_path)
+
+
+def _beam1d_band(tmp_path):
+    case = copy.deepcopy(INITIAL_SWIMMER)
+    case["actuation"] = {**case["actuation"], "band": {"start": "1 MHz", "stop": "3 MHz", "points": 201}}
+    del case["actuation"]["frequency"]
+    case["series"] = [{"label": "E = 200 MPa", "set": {"material.youngs_modulus": "200 MPa"}},
+                      {"label": "E = 150 MPa", "set": {"material.youngs_modulus": "150 MPa"}}]
+    return api.beam1d(case, runs_root=tmp_path)
+
+
+def _beam1d_scan(tmp_path):
+    case = copy.deepcopy(INITIAL_SWIMMER)
+    case["scan"] = {"parameter": "flagellum.length", "values": {"start": "200 um", "stop": "300 um", "num": 5}}
+    return api.beam1d(case, runs_root=tmp_path)
+
+
+def _beam1d_groups_scan(tmp_path):
+    return api.beam1d({"groups": {"Sp": 5, "omega_ns": 298, "gamma": 0, "xi0a": 1e-4, "theta0a": 1e-4,
+                                  "phi_h": "180 deg"}, "numerics": {"modes": 20},
+                       "scan": {"parameter": "groups.omega_ns", "values": {"start": 290, "stop": 306, "num": 9}}},
+                      runs_root=tmp_path)
+
+
+SWEEP_GROUPS = {"Sp": 5, "omega_ns": 298, "gamma": 0.001, "xi0a": 1e-4, "theta0a": 1e-4, "phi_h": "180 deg"}
+
+
+def _sweep_reports(tmp_path):
+    """Every report kind over a beam1d groups grid (the block route: a few ms per point)."""
+    sweep = {"command": "beam1d", "base": {"groups": dict(SWEEP_GROUPS), "numerics": {"modes": 20}},
+             "axes": [{"parameter": "Sp", "values": [float(v) for v in np.linspace(3, 8, 13)]},
+                      {"parameter": "omega_ns", "values": [float(v) for v in np.linspace(290, 306, 9)]},
+                      {"parameter": "gamma", "values": [0.001, 0.002, 0.004]}],
+             "report": [{"kind": "contour", "x": "omega_ns", "y": "Sp", "value": "V_cs_1e6", "colour": "log"},
+                        {"kind": "lines", "x": "omega_ns", "lines": "gamma", "value": "V_cs_1e6"},
+                        {"kind": "maximum", "x": "gamma", "value": "V_cs_1e6", "fit": "power_law"},
+                        {"kind": "band", "x": "omega_ns", "lines": "gamma", "value": "V_cs_1e6", "threshold": 0.1},
+                        {"kind": "band", "x": "omega_ns", "lines": "Sp", "value": "V_cs_1e6", "threshold": 0.1}]}
+    return api.sweep(sweep, runs_root=tmp_path, jobs=1)
+
+
+def _sweep_dimensional_defaults(tmp_path):
+    """No report: the default line plots of a dimensional one-axis sweep (units on the axes)."""
+    sweep = {"command": "beam1d", "base": copy.deepcopy(INITIAL_SWIMMER),
+             "axes": [{"parameter": "flagellum.length", "values": ["200 um", "250 um", "300 um"]}]}
+    return api.sweep(sweep, runs_root=tmp_path, jobs=1)
+
+
+def _sweep_dimensional_contour(tmp_path):
+    sweep = {"command": "beam1d", "base": copy.deepcopy(INITIAL_SWIMMER),
+             "axes": [{"parameter": "flagellum.length", "values": ["200 um", "250 um", "300 um"]},
+                      {"parameter": "actuation.frequency", "values": ["1.8 MHz", "1.9 MHz", "2 MHz"]}]}
+    return api.sweep(sweep, runs_root=tmp_path, jobs=1)
+
+
+def _sweep_optimisation(tmp_path):
+    sweep = {"command": "beam1d", "base": {"groups": dict(SWEEP_GROUPS), "numerics": {"modes": 20}},
+             "optimise": {"maximise": "V_cs", "seed": SEED, "generations": 3, "population": 4,
+                          "parameters": [{"parameter": "Sp", "bounds": [2, 10]},
+                                         {"parameter": "omega_ns", "bounds": [290, 310]}]}}
+    return api.sweep(sweep, runs_root=tmp_path, jobs=1)
+
+
+#: bar2d, coarse (tests/test_fitk.py's CHEAP swimmer: 8 bars, 6 periods).
+BAR2D_CHEAP = {"fluid": {"viscosity": "0.1 Pa*s"}, "head": {"shape": "none"},
+               "flagellum": {"length": "200 um", "section": "rectangular", "width": "12 um", "depth": "40 um",
+                             "second_moment": "out_of_plane"},
+               "material": {"youngs_modulus": "10 MPa", "viscosity": "10 Pa*s"},
+               "drag": {"model": "crft", "K": 2.5},
+               "actuation": {"frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN", "phase": "0 deg"}},
+               "numerics": {"bars": 8, "periods": 6, "velocity_periods": 2}}
+
+
+def _bar2d_headless(tmp_path):
+    return api.bar2d(copy.deepcopy(BAR2D_CHEAP), runs_root=tmp_path)
+
+
+def _bar2d_with_head_and_series(tmp_path):
+    case = copy.deepcopy(BAR2D_CHEAP)
+    case["head"] = {"shape": "sphere", "radius": "20 um"}
+    case["series"] = [{"label": "K = 2.5", "set": {"drag.K": 2.5}}, {"label": "K = 4", "set": {"drag.K": 4.0}}]
+    return api.bar2d(case, runs_root=tmp_path)
+
+
+def _bar2d_long_scan(tmp_path):
+    """More scan points than speed.png draws lines: V_ave against the scanned length instead."""
+    case = copy.deepcopy(BAR2D_CHEAP)
+    case["numerics"] = {"bars": 4, "periods": 3, "velocity_periods": 1}
+    case["scan"] = {"parameter": "flagellum.length", "values": {"start": "150 um", "stop": "250 um", "num": 12}}
+    return api.bar2d(case, runs_root=tmp_path)
+
+
+def _truth(case: dict):
+    """The bar2d solution the synthetic "FSI" rows are made of (solved directly: no run folder, no plots)."""
+    from afms_cli.cases.bar2d import Bar2DCase
+    from afms_cli.solvers.bar2d import solve_point
+
+    return solve_point(Bar2DCase.model_validate(copy.deepcopy(case)))
+
+
+def _fitk_scan_regression_series(tmp_path):
+    """A per-case fit of a table row and a time-series row, a K scan, and a regression of K points."""
+    import pandas as pd
+
+    truth = _truth(BAR2D_CHEAP)
+    series = pd.DataFrame({column: truth.tables["trajectory"][column] for column in ("t_s", "x_um", "y_um")})
+    series.to_csv(tmp_path / "head.csv", index=False)
+    V = truth.summary["V_ave_um_s"]
+    _write(tmp_path, "fsi.csv", f"case,V_ave_um_s,trajectory\ntable-form,{V!r},\nseries-form,,head.csv\n")
+    _write(tmp_path, "k.csv", "set,alpha,K\nw,0.05,2.9\nw,0.055,2.55\nw,0.06,2.2\nw,0.065,1.85\n")
+    path = _write(tmp_path, "fit.yaml", {
+        "base": copy.deepcopy(BAR2D_CHEAP), "fsi": {"table": "fsi.csv"},
+        "fit": {"K_start": 1.5, "v_rtol": 1e-3}, "scan": {"K": [1.0, 5.0], "points": 4},
+        "k_points": "k.csv",
+        "regression": [{"name": "w", "x": "alpha", "form": "linear", "points": "k_points", "set": "w",
+                        "second_moment": "out_of_plane"}]})
+    return api.fitk(path, runs_root=tmp_path / "runs", jobs=1)
+
+
+def _fitk_per_bar(tmp_path):
+    base = copy.deepcopy(BAR2D_CHEAP)
+    base["flagellum"]["taper"] = 0.5
+    _write(tmp_path, "fsi.csv", f"case,V_ave_um_s\ntapered,{_truth(base).summary['V_ave_um_s']!r}\n")
+    path = _write(tmp_path, "fit.yaml", {
+        "base": base, "fsi": {"table": "fsi.csv"},
+        "fit": {"mode": "per_bar", "K_start": 2.0, "v_rtol": 1e-3,
+                "K_formula": {"from": str(CONFIGS / "k-formulas" / "table4-1.yaml"), "name": "fig4-10-RH20-Wz20"}}})
+    return api.fitk(path, runs_root=tmp_path / "runs", jobs=1)
+
+
+#: tests/test_steer.py's coarse Fig 4-3 swimmer.
+def _steer_swimmer() -> dict:
+    swimmer = yaml.safe_load((CONFIGS / "fig4-3.yaml").read_text())
+    swimmer.pop("title", None)
+    swimmer["numerics"] = {"bars": 8, "rtol": 1e-5, "velocity_periods": 2}
+    return swimmer
+
+
+def _steer_schedule_with_magnet(tmp_path):
+    return api.steer({"swimmer": _steer_swimmer(), "periods": 6, "magnet": {"moment": "2e-9 A*m^2"},
+                      "schedule": [{"actuator": "acoustic_force", "periods": [0, 6], "value": "4 uN"},
+                                   {"actuator": "acoustic_angle", "periods": [0, 6], "ramp": ["90 deg", "60 deg"]},
+                                   {"actuator": "field_angle", "periods": [0, 6], "value": "90 deg"},
+                                   {"actuator": "field_strength", "periods": [0, 6], "value": "1 mT"}],
+                      "outputs": {"animation": True, "frames": 4}}, runs_root=tmp_path)
+
+
+def _steer_navigation(tmp_path):
+    navigation = {"waypoints": [["-100 um", "0 um"]], "actuators": "acoustic+magnetic", "acoustic_force": "4 uN",
+                  "field_strength": "10 mT", "arrival_radius": "30 um"}
+    return api.steer({"swimmer": _steer_swimmer(), "periods": 8, "magnet": {"moment": "2e-9 A*m^2"},
+                      "navigation": navigation}, runs_root=tmp_path)
+
+
+def _synthetic_dma(rng) -> str:
+    """tests/test_compare_exp.py's DMA rows: a cubic master curve shifted by WLF (C1 = 10, C2 = 60)."""
+    lines = ["T_C,f_Hz,E_storage_Pa,tan_delta"]
+    for T in (5, 10, 15, 20, 25):
+        shift = -10.0 * (T - 25.0) / (60.0 + T - 25.0)
+        for f in np.logspace(-1, 2, 13):
+            x = (np.log10(f) + shift - 2.5) / 3.0
+            E = 10 ** (7.5 + 0.5 * x + 0.1 * x**2 - 0.05 * x**3) * (1 + 0.01 * rng.standard_normal())
+            tan = 10 ** (-0.8 + 0.2 * x - 0.15 * x**2) * (1 + 0.02 * rng.standard_normal())
+            lines.append(f"{T},{f:.6g},{E:.6g},{tan:.6g}")
+    return "\n".join(lines) + "\n"
+
+
+def _compare_experiments(tmp_path):
+    """tests/test_compare_exp.py::test_every_plot_is_drawn's experiments: calibration, curves, FSI column."""
+    _write(tmp_path, "rows.csv", "swimmer,f_Hz,Vpp_V,y0a_um,V_ave_um_s,V_fsi_um_s\n"
+                                 "s,4600,100,10,150,160\ns,4600,200,16,400,\n")
+    path = _write(tmp_path, "compare.yaml", {
+        "experiments": {"table": "rows.csv", "calibration": {}},
+        "models": [{"name": "beam", "command": "beam1d", "case": copy.deepcopy(SEC39_SWIMMER)}],
+        "curves": {"points": 3}})
+    return api.compare_exp(path, runs_root=tmp_path / "runs", jobs=1)
+
+
+def _compare_materials(tmp_path):
+    _write(tmp_path, "dma.csv", _synthetic_dma(np.random.default_rng(SEED)))
+    path = _write(tmp_path, "m.yaml", {"dma": {"table": "dma.csv", "degree": 3, "iet": {"modulus": "20 MPa"}}})
+    return api.compare_exp(path, runs_root=tmp_path / "runs")
+
+
+#: command -> {case name: a function running it into a folder}. Together a command's cases draw every
+#: plot its module can draw (EXPECTED).
+CASES = {
+    "head": {"band with series": _head_band, "pressure scan": _head_scan},
+    "beam1d": {"one frequency with transient": _beam1d_one_frequency, "band with series": _beam1d_band,
+               "length scan": _beam1d_scan, "groups scan": _beam1d_groups_scan},
+    "sweep": {"every report": _sweep_reports, "dimensional defaults": _sweep_dimensional_defaults,
+              "dimensional contour": _sweep_dimensional_contour, "optimisation": _sweep_optimisation},
+    "bar2d": {"headless": _bar2d_headless, "head and series": _bar2d_with_head_and_series,
+              "long scan": _bar2d_long_scan},
+    "fitk": {"scan, regression, series": _fitk_scan_regression_series, "per bar": _fitk_per_bar},
+    "steer": {"schedule with magnet and animation": _steer_schedule_with_magnet, "navigation": _steer_navigation},
+    "compare-exp": {"experiments": _compare_experiments, "materials": _compare_materials},
+}
+
+#: Every file each command's cases must draw between them.
+EXPECTED = {
+    "head": {"amplitudes.png"},
+    "beam1d": {"response.png", "efficiency.png", "scan.png", "profile.png", "transient.png"},
+    "sweep": {"report-0-contour.png", "report-1-lines.png", "report-2-maximum.png", "report-3-band.png",
+              "report-4-band.png", "sweep-lines-V_cs_1e6.png", "sweep-lines-v_um_s.png",
+              "sweep-contour-v_um_s.png", "optimisation-history.png"},
+    "bar2d": {"trajectory.png", "speed.png"},
+    "fitk": {"k_scan.png", "k_regression.png", "k_per_bar.png", "trajectory_comparison.png"},
+    "steer": {"heading.png", "path.png", "swimmer.gif"},
+    "compare-exp": {"master_curves.png", "velocity.png", "deviation.png", "calibration.png"},
+}
+
+
+# ------------------------------------------------------------------------------------------ the test
+
+
+def _file_name(target) -> str:
+    """The PNG a savefig target becomes: plots.common.save writes '.<name>.<random>.png' then renames it."""
+    if isinstance(target, (str, Path)):
+        name = Path(target).name
+        match = re.fullmatch(r"\.(.+?\.png)\..+\.png", name)
+        return match.group(1) if match else name
+    return "swimmer.gif"  # an animation writer grabbing a frame into a buffer
+
+
+def _pyplot_figures() -> int:
+    """Figures open in pyplot's registry (0 when pyplot was never imported)."""
+    import sys
+
+    pyplot = sys.modules.get("matplotlib.pyplot")
+    return len(pyplot.get_fignums()) if pyplot is not None else 0
+
+
+def _figure_titles(fig) -> tuple[str, ...]:
+    """The suptitle and every axes title of a figure: what tells one plot from another."""
+    suptitle = fig._suptitle.get_text() if fig._suptitle is not None else ""
+    return (suptitle, *(title for ax in fig.axes for title in _titles(ax)))
+
+
+def _record_plots(command: str, patch) -> list[dict]:
+    """Wrap the command's plot function so that each call records its figures as they are saved.
+
+    The run itself then draws through the wrapper (runs.draw_plots looks the function up at each call),
+    so nothing is drawn twice; an exception is recorded before draw_plots turns it into a warning.
+    """
+    from matplotlib.figure import Figure
+
+    module_name, _, name = SOLVERS[command].plot.partition(":")
+    module = importlib.import_module(module_name)
+    plot, savefig = getattr(module, name), Figure.savefig
+    calls: list[dict] = []
+
+    def recorded(folder, summary):
+        call = {"folder": Path(folder), "figures": {}, "names": None, "error": None}
+        calls.append(call)
+
+        def recording(fig, target, *args, **kwargs):
+            call["figures"].setdefault(id(fig), (fig, _file_name(target)))
+            return savefig(fig, target, *args, **kwargs)
+
+        open_before = _pyplot_figures()
+        Figure.savefig = recording
+        try:
+            call["names"] = plot(folder, summary)
+        except Exception as error:  # re-raised; kept for the test's message
+            call["error"] = error
+            raise
+        finally:
+            Figure.savefig = savefig
+            call["left_open"] = _pyplot_figures() - open_before
+        return call["names"]
+
+    patch.setattr(module, name, recorded)
+    return calls
+
+
+@pytest.mark.parametrize("command", PLOTTING)
+def test_every_plot_is_labelled(command, tmp_path, monkeypatch):
+    assert command in CASES, (f"{command} draws plots but tests/test_plot_labels.py has no case of it: "
+                              f"add a small, fast one to CASES and its plot files to EXPECTED")
+    drawn_names, problems = set(), []
+    for label, run_case in CASES[command].items():
+        folder = tmp_path / re.sub(r"\W+", "-", label)
+        folder.mkdir()
+        with monkeypatch.context() as patch:
+            calls = _record_plots(command, patch)
+            run = run_case(folder)
+        key = run.run_dir.name  # the plots are drawn in the run's staging folder (store.staging), then renamed
+        mine = [call for call in calls
+                if call["folder"].name == key or call["folder"].name.startswith(f".staging-{key}-")]
+        assert len(mine) == 1, f"{command} {label}: the run's plots were drawn {len(mine)} times"
+        call = mine[0]
+        assert call["error"] is None, f"{command} {label}: plotting failed: {call['error']!r}"
+        assert call["names"] and call["names"] == run.summary["plots"], f"{command} {label}"
+        assert call["left_open"] == 0, f"{command} {label}: figures left open in pyplot"
+        assert {name for _, name in call["figures"].values()} == set(call["names"]), (
+            f"{command} {label}: a file written without Figure.savefig")
+        titles = {}
+        for fig, name in call["figures"].values():
+            problems += [f"{command} ({label}): {problem}" for problem in figure_problems(fig, name)]
+            titles.setdefault(_figure_titles(fig), []).append(name)
+        problems += [f"{command} ({label}): {', '.join(same)} carry the same title" for same in titles.values()
+                     if len(same) > 1]
+        drawn_names |= set(call["names"])
+    assert not problems, "\n".join(problems)
+    assert drawn_names == EXPECTED[command], "the cases no longer draw every plot of the command"
+
+
+def test_a_head_scan_is_drawn_against_the_scanned_parameter(tmp_path, monkeypatch):
+    """Fig 3-7: its two series differ in frequency, yet each curve runs along the scanned pressure."""
+    calls = _record_plots("head", monkeypatch)
+    run = _head_scan(tmp_path)
+    (fig, name), = calls[0]["figures"].values()
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "actuation.pressure (MPa)"
+    assert len(ax.lines) == 4  # heave and fluid amplitude of each series
+    for line in ax.lines:
+        # Pa shown in MPa: the values to the round-off of one multiplication by 1e-6
+        np.testing.assert_allclose(line.get_xdata(), np.linspace(0.06, 0.3, 5), rtol=1e-12)
+    assert run.summary["plots"] == [name]
