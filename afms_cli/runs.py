@@ -310,7 +310,8 @@ def quietly_closed(results):
     import warnings
 
     try:
-        yield from results
+        for item in results:  # not `yield from`, which would pass close() on to joblib before the filter is set
+            yield item
     finally:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)

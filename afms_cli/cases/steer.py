@@ -179,7 +179,7 @@ class SteerFile(Section):
                      for value in segment.ends()):
             given = [f"schedule[{i}]" for i, segment in enumerate(self.schedule) if segment.actuator in DRIVING]
             raise ValueError("schedule: nothing drives the swimmer: " + (
-                f"{', '.join(given)} hold {'it' if len(given) == 1 else 'them'} at 0 throughout" if given else
+                f"{', '.join(given)} {'is' if len(given) == 1 else 'are'} 0 throughout" if given else
                 "no acoustic_force, force_x, force_y, torque or field_strength segment") +
                 " (give a force, a torque or a field a non-zero value, or use navigation)")
         return self
