@@ -4,6 +4,9 @@ Sections: fluid, head, flagellum, material, drag, actuation, flow, initial, nume
 unknown keys; quantities carry units (cases.quantities). The checks that need several sections at once
 (a taper that makes a bar's width non-positive, one K per bar, an actuation that is consistent) are in
 Bar2DCase's validator, so a bad case is refused before anything runs.
+
+Bar2DCase is the swimmer (what afms steer and afms fitk build on, their forcing coming from a schedule or
+an FSI row); Bar2DCommandCase, the case of `afms bar2d` itself, also refuses a case with no forcing at all.
 """
 
 from __future__ import annotations
@@ -11,11 +14,12 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import Discriminator, Field, Tag, model_validator
+from pydantic import Discriminator, Field, Tag, model_serializer, model_validator
 
 from afms_cli.cases.k_formula import KFormula
 from afms_cli.cases.materials import MasterSource, RederivesMaterial, with_master_values
 from afms_cli.cases.models import PrescribedHeadMotion, Section
+from afms_cli.cases.section import Title
 from afms_cli.cases.quantities import (
     Density,
     Frequency,
@@ -36,6 +40,8 @@ EULER_GAMMA = 0.5772156649015329
 MAX_BARS = 400
 
 Velocity = quantity("speed", "m/s")
+#: Bending stiffness E I, N m^2.
+BendingStiffness = quantity("bending stiffness", "N*m^2", gt=0.0)
 #: Drag per unit length, N s / m^2 = Pa s.
 DragPerLength = quantity("drag coefficient per unit length", "Pa*s", gt=0.0)
 
@@ -79,6 +85,8 @@ class Bar2DFlagellum(Section):
     taper_power: number(gt=0.0) = Field(1.0, title="power Lambda (Eq 3.53; 1 = Eq 4.39)")
     second_moment: Literal["in_plane", "out_of_plane"] = Field(
         "in_plane", title="rectangular I: in_plane W_z W_y^3/12 (default) or out_of_plane W_y W_z^3/12 (NOTES.md)")
+    bending_stiffness: BendingStiffness | None = Field(
+        None, title="E I at the root, instead of material.youngs_modulus; along a taper B(s) = B I(s) / I(0)")
 
     @model_validator(mode="after")
     def _section(self):
@@ -95,20 +103,21 @@ class Bar2DMaterial(MasterSource):
     """Kelvin-Voigt material of the joints (Eq 4.35): modulus E and viscosity eta.
 
     With `master` (a DMA master curve, cases.materials), E and eta = gamma E / (2 pi f) (Eq 5.1) come from
-    the curve at `at`, filled in by the case's validator.
+    the curve at `at`, filled in by the case's validator. E may be left out when the flagellum gives its
+    bending_stiffness (checked by the case's validator, which sees both sections).
     """
 
-    youngs_modulus: Modulus | None = Field(None, title="storage modulus E")
-    viscosity: ViscosityOrZero | None = Field(None, title="material viscosity eta (Kelvin-Voigt)")
+    youngs_modulus: Modulus | None = Field(None, title="storage modulus E (or give flagellum.bending_stiffness)")
+    viscosity: ViscosityOrZero | None = Field(None, title="material viscosity eta (Kelvin-Voigt, acting on I(s))")
 
     @model_validator(mode="after")
     def _given_or_from_master(self):
         if self.master is None:
             if self.at is not None:
                 raise ValueError("'at' places the case on a master curve: give material.from (a master-curve file)")
-            missing = [name for name in ("youngs_modulus", "viscosity") if getattr(self, name) is None]
-            if missing:
-                raise ValueError(f"{', '.join(missing)}: missing (required), or give material.from (a master-curve file)")
+            if self.viscosity is None:
+                missing = "youngs_modulus, viscosity" if self.youngs_modulus is None else "viscosity"
+                raise ValueError(f"{missing}: missing (required), or give material.from (a master-curve file)")
         return self
 
 
@@ -201,6 +210,25 @@ ForceComponent = _component_type("force", "N", "Force")
 TorqueComponent = _component_type("torque", "N*m", "Torque")
 
 
+class Bar2DHeadMotion(PrescribedHeadMotion):
+    """The root's heave and pitch (Eq 3.18), optionally tethered: the root then also stays at its x.
+
+    The point held is the root (the flagellum's driven end, on the head's surface): the point whose heave
+    Eq 3.18 prescribes, so a tethered root is clamped and driven like the base of a tethered-filament code;
+    with a head and a pitch the head centre then moves on x_0 = R_H (cos theta_1(0) - cos theta_1).
+    """
+
+    tethered: bool = Field(False, title="hold the root at its x as well (thrust_N: the period-mean fluid x-force)")
+
+    @model_serializer(mode="wrap")
+    def _untethered_as_before(self, handler):
+        """An untethered head motion normalises (and hashes) as it did before the key existed."""
+        data = handler(self)
+        if not self.tethered and isinstance(data, dict):
+            data.pop("tethered", None)
+        return data
+
+
 def is_harmonic(component) -> bool:
     """Whether an actuation component is a harmonic {amplitude, phase}."""
     return hasattr(component, "amplitude")
@@ -220,8 +248,9 @@ class Bar2DActuation(Section):
     torque: TorqueComponent = Field(0.0, title="head torque (e.g. magnetic, m x b)")
     target_y0a: Length | None = Field(
         None, title="solve the harmonic force amplitude F_a for this head amplitude (scales the harmonic parts)")
-    head_motion: PrescribedHeadMotion | None = Field(
-        None, title="prescribe the root's heave y0a sin wt and pitch theta0a sin(wt + phi_h) (Eq 3.18) instead")
+    head_motion: Bar2DHeadMotion | None = Field(
+        None, title="prescribe the root's heave y0a sin wt and pitch theta0a sin(wt + phi_h) (Eq 3.18) instead, "
+        "optionally tethered")
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -234,6 +263,9 @@ class Bar2DActuation(Section):
             if moving:
                 raise ValueError(f"head_motion prescribes the head's heave and pitch; {', '.join(moving)} would be "
                                  "unused: remove them (the head force needed is reported as F_a_N)")
+            if self.head_motion.tethered and _nonzero(self.force_x):
+                raise ValueError("head_motion.tethered holds the root's x; force_x would be unused: remove it "
+                                 "(the force that holds it is reported as thrust_N)")
             if self.target_y0a is not None:
                 raise ValueError("head_motion prescribes y0a; remove target_y0a")
         return self
@@ -241,6 +273,16 @@ class Bar2DActuation(Section):
 
 def _nonzero(component) -> bool:
     return not (isinstance(component, float) and component == 0.0)
+
+
+def _acts(component) -> bool:
+    """Whether an actuation component is ever non-zero (a constant, a harmonic amplitude, a schedule value)."""
+    if is_harmonic(component):
+        return component.amplitude > 0.0
+    if is_schedule(component):
+        return any((segment.value or 0.0) != 0.0 or any(v != 0.0 for v in segment.ramp or ())
+                   for segment in component.schedule)
+    return component != 0.0
 
 
 class AcousticFlow(Section):
@@ -300,7 +342,7 @@ class Bar2DOutputs(Section):
 class Bar2DCase(RederivesMaterial, Section):
     """Case of `afms bar2d`: the 2D bar-joint swimmer with corrected RFT (Chapter 4)."""
 
-    title: str | None = None
+    title: Title | None = None
     fluid: Bar2DFluid
     head: Bar2DHead = Bar2DHead()
     flagellum: Bar2DFlagellum
@@ -314,6 +356,16 @@ class Bar2DCase(RederivesMaterial, Section):
 
     @model_validator(mode="after")
     def _across_sections(self):
+        stiffness = self.flagellum.bending_stiffness
+        if stiffness is not None and self.material.master is not None:
+            raise ValueError("flagellum.bending_stiffness: the master-curve material (material.from) gives E; "
+                             "give one of them, not both")
+        if stiffness is not None and self.material.youngs_modulus is not None:
+            raise ValueError("flagellum.bending_stiffness and material.youngs_modulus: give one (E I at the root, "
+                             "or E with the section's second moment), not both")
+        if stiffness is None and self.material.master is None and self.material.youngs_modulus is None:
+            raise ValueError("material.youngs_modulus: missing (required), or give material.from (a master-curve "
+                             "file) or flagellum.bending_stiffness (E I)")
         if self.material.master is not None:  # Sec 5.2: E and eta from the master curve at the frequency
             material = with_master_values(self.material, self.actuation.frequency, ("youngs_modulus", "viscosity"))
             object.__setattr__(self, "material", material)  # the validated case carries the derived values
@@ -346,6 +398,16 @@ class Bar2DCase(RederivesMaterial, Section):
             raise ValueError(f"drag.K: the formula {formula.name or ''} holds for second_moment {formula.second_moment}, "
                              f"but flagellum.second_moment is {flagellum.second_moment} (K depends on the convention, "
                              "NOTES.md): refit K under this convention or change flagellum.second_moment")
+        if formula is not None and formula.x == "beta" and flagellum.bending_stiffness is not None:
+            named = f" {formula.name}" if formula.name else ""
+            raise ValueError(f"drag.K: the formula{named} is in beta = mu f / E, which needs material.youngs_modulus "
+                             "(flagellum.bending_stiffness gives E I, not E)")
+        amplitudes = {"actuation.target_y0a": self.actuation.target_y0a,
+                      "actuation.head_motion.y0a": getattr(self.actuation.head_motion, "y0a", None)}
+        for name, amplitude in amplitudes.items():
+            if amplitude is not None and amplitude >= flagellum.length:
+                raise ValueError(f"{name} ({amplitude:g} m) must be below flagellum.length ({flagellum.length:g} m): "
+                                 "an oscillation larger than the flagellum is outside the model")
         if self.head.shape == "cylinder" and self.head.depth is None and flagellum.depth is None:
             raise ValueError("a cylinder head needs head.depth (W_z) when the flagellum is circular")
         if self.head.shape == "cylinder":
@@ -358,4 +420,26 @@ class Bar2DCase(RederivesMaterial, Section):
                 raise ValueError("numerics.formulation full takes a head force, not a prescribed head_motion")
             if self.initial.angle != 0.0:
                 raise ValueError("a prescribed head_motion heaves along y: it needs initial.angle 0")
+        return self
+
+
+class Bar2DCommandCase(Bar2DCase):
+    """Case of the `afms bar2d` command: a Bar2DCase that also carries its own forcing.
+
+    A swimmer with no head force or torque, no head_motion and no flow never moves (the run would only
+    report a settling warning), so it is refused. afms steer and afms fitk validate their swimmers as plain
+    Bar2DCase: their forcing comes from the steering schedule or from each FSI row.
+    """
+
+    @model_validator(mode="after")
+    def _forced(self):
+        actuation, flow = self.actuation, self.flow
+        motion = actuation.head_motion
+        forced = (any(_acts(getattr(actuation, name)) for name in ("force_x", "force_y", "torque"))
+                  or (motion is not None and (motion.y0a > 0.0 or motion.theta0a > 0.0))
+                  or (flow is not None and (flow.velocity_x != 0.0 or flow.velocity_y != 0.0
+                                            or (flow.acoustic is not None and flow.acoustic.amplitude > 0.0))))
+        if not forced:
+            raise ValueError("actuation: nothing drives the swimmer (no force_x, force_y, torque or head_motion, "
+                             "and no flow): give one")
         return self

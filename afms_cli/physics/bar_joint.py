@@ -326,6 +326,36 @@ def residual_jacobian(prepared: Prepared, q: np.ndarray, q_dot: np.ndarray, flow
     return jac
 
 
+def fluid_force(prepared: Prepared, q: np.ndarray, q_dot: np.ndarray, flow: Flow | None = None) -> np.ndarray:
+    """The total force the fluid exerts on the swimmer, shape (2,).
+
+    -sum_i R_i w_i - c_H (H_dot - u_H), w_i = v_i - u_i the slip of bar i's midpoint (Eq 4.27, corrected
+    Eq B.6; a bar's rotation about its midpoint adds a torque, no force). For a swimmer held at x (a
+    tethered root) it is minus the force that holds it.
+
+    Parameters
+    ----------
+    prepared : Prepared
+    q, q_dot : ndarray, shape (N+2,)
+        State and its rate.
+    flow : Flow or None
+
+    Returns
+    -------
+    ndarray, shape (2,)
+        (F_x, F_y), in the units of the chain's drag times a speed.
+    """
+    chain = prepared.chain
+    theta, theta_dot = q[2:], q_dot[2:]
+    tangent, normal = frames(theta)
+    velocity = q_dot[:2] + prepared.lever @ (theta_dot[:, None] * normal)
+    slip = velocity - (flow.bars if flow is not None else 0.0)
+    along = np.sum(tangent * slip, axis=1)
+    drag = prepared.perp[:, None] * slip + (prepared.excess * along)[:, None] * tangent  # R_i w_i
+    head_slip = q_dot[:2] - (flow.head if flow is not None else 0.0)
+    return -drag.sum(axis=0) - chain.head_drag * head_slip
+
+
 def dissipation(chain: BarChain, q: np.ndarray, q_dot: np.ndarray, flow: Flow | None = None) -> tuple[float, float]:
     """Power dissipated in the fluid and in the Kelvin-Voigt joints, each >= 0.
 

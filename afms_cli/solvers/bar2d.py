@@ -19,7 +19,21 @@ removing the period's drift (a line through its two ends): the amplitude along t
 oscillates on, whatever the swimming direction. With `target_y0a`, the harmonic head
 force is scaled (scipy.optimize.root_scalar, secant) until y0a matches; F_a is then the amplitude of
 that force. With head_motion prescribed, F_a is the first-harmonic amplitude of the y-force the head
-needs.
+needs. V_x, V_y are the signed components of the window's mean velocity (V_ave is their magnitude).
+
+Tethered (head_motion.tethered): the root's x is held too (x_0 = R_H (cos theta_1(0) - cos theta_1)), so
+the free coordinates are theta_2..theta_N. thrust_N is the period-mean of the x-force the fluid exerts on
+the swimmer over the last period (physics.bar_joint.fluid_force, the trapezoid rule over the period's
+samples), signed along the initial body axis from tip to head, -(cos a, sin a) with a = initial.angle: a
+swimmer that would swim head-first has thrust_N > 0. It is reported for tethered runs only: a free
+swimmer is overdamped, so its fluid force is minus the applied force at every instant (thrust_N would
+only repeat -force_x); its stall force is found from V_x against a constant force_x. A tethered run is
+settled when the per-period thrusts of the window agree within settle_rtol (its V_ave is ~0).
+
+Sp = L (omega c_perp / (E I))^(1/4) at the root (Eq 3.47 with bar 1's c_perp and E I, as beam1d's); the
+bar-joint model is massless, so omega_ns (Eq 3.48) is 0. Stiffness: E I_i, or with flagellum.bending_stiffness
+B, B I_i / I_1 (the section's I_i give the taper's profile, I_1 = I(0)); the Kelvin-Voigt joints keep
+eta I_i. beta = mu f / E is reported only when E is given.
 """
 
 from __future__ import annotations
@@ -41,7 +55,7 @@ from scipy.linalg.lapack import dposv
 from afms_cli.cases.bar2d import Bar2DCase, is_harmonic, is_schedule
 from afms_cli.cases.k_formula import KFormula
 from afms_cli.errors import SolverError
-from afms_cli.physics import bar_joint, bar_joint_full, crft, k_formulas
+from afms_cli.physics import bar_joint, bar_joint_full, crft, k_formulas, uniform
 from afms_cli.physics.drag import rft_drag_coefficients
 from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case
 
@@ -125,6 +139,19 @@ def _component(spec, scale: float) -> Component:
 
 
 @dataclass(frozen=True)
+class RootDrive:
+    """A prescribed root motion in solver units (Eq 3.18): heave xi sin 2 pi t~, pitch theta_a sin(2 pi t~ + phase).
+
+    tethered: the root also stays at its starting x.
+    """
+
+    heave: float
+    pitch: float
+    phase: float
+    tethered: bool = False
+
+
+@dataclass(frozen=True)
 class FlowField:
     """Background flow in solver units: uniform + acoustic plane wave (Sec 4.8, Eq B.21/B.22).
 
@@ -164,11 +191,11 @@ class Model:
     force_y: Component
     torque: Component
     flow: FlowField | None
-    prescribed: tuple | None  # (heave xi, pitch theta_a, phase) in solver units, or None
+    prescribed: RootDrive | None
     initial_angle: float
     widths: np.ndarray  # m
     second_moments: np.ndarray  # m^4
-    modulus: float  # E / (f mu)
+    modulus: float  # E / (f mu) (with a bending_stiffness B: B / I_1, the E the root's section would need)
     material_viscosity: float  # eta / mu
     c_par: np.ndarray  # Pa s
     c_perp: np.ndarray
@@ -255,13 +282,14 @@ def build_model(case: Bar2DCase) -> Model:
     widths = crft.bar_widths(flagellum.width, flagellum.taper, flagellum.taper_power, bars)  # Eq 4.39
     I = crft.second_moment(flagellum.section, widths, flagellum.depth, flagellum.second_moment)
     joint_I = 0.5 * (I[:-1] + I[1:])  # Eq 4.35, the mean of neighbouring bars
+    modulus = bending_modulus(case, I)
     c_par, c_perp, K = drag_coefficients(case, widths)
     c_H, c_HR, reynolds = head_drag(case)
     chain = bar_joint.BarChain(
         half_length=1.0, head_radius=case.head.radius / l,
         c_par=c_par / mu, c_perp=c_perp / mu,
         head_drag=c_H / (l * mu), head_rotational_drag=c_HR / (l**3 * mu),
-        stiffness=material.youngs_modulus * joint_I / (2 * l) / scales.torque,  # Eq 4.35, E I / (2l)
+        stiffness=modulus * joint_I / (2 * l) / scales.torque,  # Eq 4.35, E I / (2l) (B I / I_1 / (2l))
         damping=material.viscosity * joint_I / (2 * l) / (l**3 * mu),  # Eq 4.35, eta I / (2l)
     )
     actuation = case.actuation
@@ -280,7 +308,7 @@ def build_model(case: Bar2DCase) -> Model:
     prescribed = None
     if actuation.head_motion is not None:
         motion = actuation.head_motion
-        prescribed = (motion.y0a / l, motion.theta0a, math.radians(motion.phi_h))
+        prescribed = RootDrive(motion.y0a / l, motion.theta0a, math.radians(motion.phi_h), motion.tethered)
     components = (actuation.force_x, actuation.force_y, actuation.torque)
     breakpoints = sorted({t for c in components if is_schedule(c) for s in c.schedule for t in s.periods})
     return Model(
@@ -288,10 +316,28 @@ def build_model(case: Bar2DCase) -> Model:
         force_x=_component(actuation.force_x, scales.force), force_y=_component(actuation.force_y, scales.force),
         torque=_component(actuation.torque, scales.torque), flow=flow, prescribed=prescribed,
         initial_angle=math.radians(case.initial.angle), widths=widths, second_moments=I,
-        modulus=material.youngs_modulus / (f * mu), material_viscosity=material.viscosity / mu,
+        modulus=modulus / (f * mu), material_viscosity=material.viscosity / mu,
         c_par=c_par, c_perp=c_perp, K=K,
         head_reynolds=reynolds, breakpoints=tuple(t for t in breakpoints if 0 < t < case.numerics.periods),
     )
+
+
+def bending_modulus(case: Bar2DCase, second_moments: np.ndarray) -> float:
+    """The E (Pa) the joints use: material.youngs_modulus, or bending_stiffness / I_1 (so that E I_1 = B).
+
+    second_moments : ndarray, shape (N,), m^4, the bars' I_i from the section (I_1 at the root).
+    """
+    if case.flagellum.bending_stiffness is None:
+        return case.material.youngs_modulus
+    return case.flagellum.bending_stiffness / float(second_moments[0])
+
+
+def sperm_number(model: Model) -> float:
+    """S_p = L (omega c_perp / (E I))^(1/4) at the root (Eq 3.47 with bar 1's c_perp and E I_1)."""
+    f, length = model.scales.frequency, model.scales.length * 2 * model.bars
+    modulus = model.modulus * f * model.scales.viscosity  # Pa
+    Z = model.c_perp[0] * f / modulus  # Eq 3.23 at the root, c_perp f / E
+    return float(uniform.sperm_number(Z, model.second_moments[0] / length**4))  # J = I / L^4
 
 
 def _solve_spd(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
@@ -315,22 +361,31 @@ class Dynamics:
         if model.prescribed is None:
             self.free = np.arange(n)
             self.fixed = np.array([], int)
+        elif model.prescribed.tethered:  # the root held at its x as well: x_0, y_0, theta_1 prescribed
+            self.free = np.arange(3, n)
+            self.fixed = np.array([0, 1, 2])
         else:
             self.free = np.concatenate([[0], np.arange(3, n)])
             self.fixed = np.array([1, 2])
         self._last = None
         self.latest_time: float | None = None  # the latest time the integrator evaluated (for failures)
 
-    # prescribed head motion (Eq 3.18 at the root): y_root = xi sin 2 pi t, theta_1 = theta_0 + theta_a sin(2 pi t + phi)
+    # prescribed head motion (Eq 3.18 at the root): y_root = xi sin 2 pi t, theta_1 = theta_0 + theta_a sin(2 pi t + phi);
+    # tethered: x_root = R cos theta_1(0) too, the root's starting x (the head centre starts at the origin)
     def prescribed_state(self, t: float):
-        xi, theta_a, phase = self.model.prescribed
+        """Values and rates of the fixed coordinates ((y_0, theta_1), or (x_0, y_0, theta_1) tethered) at t."""
+        drive = self.model.prescribed
         w = 2 * math.pi
-        theta = self.model.initial_angle + theta_a * math.sin(w * t + phase)
-        theta_dot = theta_a * w * math.cos(w * t + phase)
+        theta = self.model.initial_angle + drive.pitch * math.sin(w * t + drive.phase)
+        theta_dot = drive.pitch * w * math.cos(w * t + drive.phase)
         R = self.chain.head_radius
-        y0 = xi * math.sin(w * t) - R * math.sin(theta)
-        y0_dot = xi * w * math.cos(w * t) - R * math.cos(theta) * theta_dot
-        return np.array([y0, theta]), np.array([y0_dot, theta_dot])
+        y0 = drive.heave * math.sin(w * t) - R * math.sin(theta)
+        y0_dot = drive.heave * w * math.cos(w * t) - R * math.cos(theta) * theta_dot
+        if not drive.tethered:
+            return np.array([y0, theta]), np.array([y0_dot, theta_dot])
+        x0 = R * (math.cos(self.model.initial_angle + drive.pitch * math.sin(drive.phase)) - math.cos(theta))
+        x0_dot = R * math.sin(theta) * theta_dot
+        return np.array([x0, y0, theta]), np.array([x0_dot, y0_dot, theta_dot])
 
     def full_state(self, t: float, y: np.ndarray) -> np.ndarray:
         if self.model.prescribed is None:
@@ -345,7 +400,7 @@ class Dynamics:
         if self.model.prescribed is not None:
             fixed, _ = self.prescribed_state(0.0)
             q[self.fixed] = fixed
-            q[3:] = fixed[1]
+            q[3:] = fixed[-1]  # straight, along the root's starting angle
         return q[self.free]
 
     def _assemble(self, t: float, q: np.ndarray):
@@ -583,10 +638,35 @@ class Motion:
     per_period: dict
     settled: bool
     spread: float
+    velocity: tuple = (0.0, 0.0)  # (V_x, V_y), m/s: the window's mean velocity, signed
+    thrust: float | None = None  # N, tethered runs: the last period's mean fluid force along tip -> head
+
+
+def period_thrusts(model: Model, run: Integration, samples: int) -> np.ndarray:
+    """Mean fluid force (N) along the initial tip -> head axis over each period, shape (periods,).
+
+    The fluid force (physics.bar_joint.fluid_force) at every sample, averaged over each period by the
+    trapezoid rule (exact for a settled periodic force's harmonics below samples / 2).
+    """
+    dynamics = Dynamics(model)
+    backwards = -np.array([math.cos(model.initial_angle), math.sin(model.initial_angle)])  # tip -> head
+    along = np.empty(len(run.t))
+    for i, (t, q) in enumerate(zip(run.t, run.q)):
+        q_dot, _, flow = dynamics.solve_rates(t, q)
+        along[i] = bar_joint.fluid_force(dynamics.prepared, q, q_dot, flow) @ backwards
+    per_period = along[:-1].reshape(-1, samples)
+    means = (per_period[:, 1:].sum(axis=1) + 0.5 * (per_period[:, 0] + along[samples::samples])) / samples
+    return means * model.scales.force
+
+
+def _spread(values: np.ndarray) -> float:
+    """(max - min) / |mean| of the settling window's values (inf if it cannot be judged)."""
+    mean = abs(values.mean()) if values.size else 0.0
+    return float((values.max() - values.min()) / mean) if values.size > 1 and mean > 0 else math.inf
 
 
 def measure(model: Model, case: Bar2DCase, run: Integration) -> Motion:
-    """V_ave, heading, y0a and the per-period speeds of an integration (see the module docstring)."""
+    """V_ave, V_x, V_y, heading, y0a, the per-period speeds and, tethered, the thrust (module docstring)."""
     samples, periods, window = case.numerics.samples_per_period, case.numerics.periods, case.numerics.velocity_periods
     l, f = model.scales.length, model.scales.frequency
     head = run.q[:, :2] * l
@@ -594,12 +674,15 @@ def measure(model: Model, case: Bar2DCase, run: Integration) -> Motion:
     steps = np.diff(at_periods, axis=0)
     speeds = np.hypot(steps[:, 0], steps[:, 1]) * f
     displacement = at_periods[-1] - at_periods[-1 - window]
+    velocity = (float(displacement[0] * f / window), float(displacement[1] * f / window))
     V_ave = float(np.hypot(*displacement) * f / window)
     heading = float(math.atan2(displacement[1], displacement[0]))
     last = slice(len(run.t) - samples - 1, len(run.t))
     y0a = oscillation_amplitude(head[last], run.t[last])
-    recent = speeds[-max(window, 2):]  # settled: the window's periods (at least the last two) agree
-    spread = float((recent.max() - recent.min()) / recent.mean()) if recent.size > 1 and recent.mean() > 0 else math.inf
+    tethered = model.prescribed is not None and model.prescribed.tethered
+    thrusts = period_thrusts(model, run, samples) if tethered else None
+    # settled: the window's periods (at least the last two) agree, in speed (or, tethered, in thrust)
+    spread = _spread((thrusts if tethered else speeds)[-max(window, 2):])
     settled = spread <= case.numerics.settle_rtol
     per_period = {
         "period": np.arange(1, periods + 1),
@@ -608,7 +691,10 @@ def measure(model: Model, case: Bar2DCase, run: Integration) -> Motion:
         "dy_um": steps[:, 1] * 1e6,
         "heading_deg": np.degrees(np.arctan2(steps[:, 1], steps[:, 0])),
     }
-    return Motion(V_ave, heading, float(y0a), per_period, bool(settled), spread)
+    if tethered:
+        per_period["thrust_N"] = thrusts
+    return Motion(V_ave, heading, float(y0a), per_period, bool(settled), spread, velocity,
+                  float(thrusts[-1]) if tethered else None)
 
 
 def head_force_needed(model: Model, case: Bar2DCase, run: Integration) -> float:
@@ -687,8 +773,9 @@ def describe(case: Bar2DCase) -> str:
     fl, m, d = case.flagellum, case.material, case.drag
     K = f"{d.K.form} K({d.K.x}) {d.K.name or ''}".rstrip() if isinstance(d.K, KFormula) else d.K
     drag = f"crft K={K}" if d.model == "crft" else d.model
+    stiffness = f"E={m.youngs_modulus:g} Pa" if fl.bending_stiffness is None else f"EI={fl.bending_stiffness:g} N m^2"
     return (f"N={case.numerics.bars}, L={fl.length:g} m, W_y0={fl.width:g} m, lambda={fl.taper:g}, "
-            f"head={case.head.shape} R_H={case.head.radius:g} m, E={m.youngs_modulus:g} Pa, eta={m.viscosity:g} Pa s, "
+            f"head={case.head.shape} R_H={case.head.radius:g} m, {stiffness}, eta={m.viscosity:g} Pa s, "
             f"mu={case.fluid.viscosity:g} Pa s, f={case.actuation.frequency:g} Hz, drag {drag}")
 
 
@@ -732,6 +819,8 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
     body = tip.mean(axis=0) - last[:, :2].mean(axis=0)
     summary = {
         "V_ave_um_s": motion.V_ave * 1e6,
+        "V_x_um_s": motion.velocity[0] * 1e6,
+        "V_y_um_s": motion.velocity[1] * 1e6,
         "heading_deg": math.degrees(motion.heading),
         "body_angle_deg": math.degrees(math.atan2(-body[1], -body[0])),  # tip -> head
         "y0a_um": motion.y0a * 1e6,
@@ -746,9 +835,14 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
         "nfev": run.nfev,
         "njev": run.njev,
         "amplitude_solves": solves,
-        "beta": case.fluid.viscosity * f / case.material.youngs_modulus,  # Sec 4.6, mu f / E
-        "drag": _drag_summary(case, model),
     }
+    if case.material.youngs_modulus is not None:  # not with a bending_stiffness: E is not given
+        summary["beta"] = case.fluid.viscosity * f / case.material.youngs_modulus  # Sec 4.6, mu f / E
+    summary["drag"] = _drag_summary(case, model)
+    summary["Sp"] = sperm_number(model)  # Eq 3.47 at the root
+    summary["omega_ns"] = 0.0  # Eq 3.48 with no inertia: the bar-joint model is massless
+    if motion.thrust is not None:
+        summary["thrust_N"] = motion.thrust
     if case.numerics.method != "LSODA":
         summary["nlu"] = run.nlu
     else:
@@ -842,7 +936,8 @@ def validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) ->
                                             f"{formula.name or ''} was fitted over ({low:.4g}-{high:.4g})"))
     if not motion.settled:
         spread = f"varies by {motion.spread:.3g}" if math.isfinite(motion.spread) else "cannot be judged from one period"
-        warnings.append(ValidityWarning("unsettled", f"the per-period speed {spread} (settle_rtol "
+        quantity = "thrust" if motion.thrust is not None else "speed"
+        warnings.append(ValidityWarning("unsettled", f"the per-period {quantity} {spread} (settle_rtol "
                                         f"{case.numerics.settle_rtol:g}) over the last "
                                         f"{max(case.numerics.velocity_periods, 2)} periods: integrate more periods"))
     from afms_cli.cases.materials import master_warnings
