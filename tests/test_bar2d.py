@@ -29,6 +29,16 @@ UNIFORM_HEADLESS = {
 }
 
 
+#: V_ave of two integrations at rtol (different step paths) differs by up to ~1e3 rtol: the head's position
+#: is good to ~10 rtol y0a at each end of the window (global error growth over a few periods; measured up
+#: to 8 rtol y0a on these swimmers, rtol 1e-6 to 1e-10), and the window's drift is kappa = y0a / (V_ave
+#: window / f) ~ 25-55 times smaller than the oscillation here. y0a itself is good to ~10 rtol (measured
+#: < 1 rtol): two runs agree to Y0A_NOISE rtol.
+V_AVE_NOISE = 1e3
+Y0A_NOISE = 20.0
+EPS = np.finfo(float).eps
+
+
 def case_of(raw: dict, **numerics) -> Bar2DCase:
     raw = copy.deepcopy(raw)
     raw.setdefault("numerics", {}).update(numerics)
@@ -63,6 +73,8 @@ def test_crft_at_K_zero_is_the_classical_rft_to_fourth_order():
     width = 2.0 * math.exp(-b)
     series = np.array(crft.crft_drag_coefficients(1.0, 1.0, width, 0.0)).ravel()
     classical = np.array(rft_drag_coefficients(1.0, 1.0, width)).ravel()
+    # the relative difference is 0.81 / b^3 (c_par) and 0.075 / b^3 (c_perp) for b = 5 ... 80: the series'
+    # O(1/b^4) remainder over c ~ 1/b, a closed form (no round-off at this level)
     assert np.allclose(series, classical, rtol=5.0 / b**3)
 
 
@@ -77,8 +89,11 @@ def test_cylinder_head_drag_by_hand():
     """Eq 4.28 for the Sec 4.2 head: R_H = 20 um, W_z = 20 um, mu = 0.1 Pa s, rho U = 1 kg/(m^2 s)."""
     c_H, reynolds = crft.cylinder_head_drag(0.1, 20e-6, 20e-6, 1000.0, 1e-3)
     assert reynolds == pytest.approx(4e-4)
-    assert c_H == pytest.approx(4 * np.pi * 0.1 * 20e-6 / (0.5 - 0.5772156649 - np.log(5e-5)), rel=1e-9)
-    assert crft.cylinder_head_rotational_drag(0.1, 20e-6, 20e-6) == pytest.approx(4 * np.pi * 0.1 * 4e-10 * 20e-6)
+    # closed forms (abs=0: pytest's default abs of 1e-12 would swamp values of 1e-4 and 1e-13); 0.5772156649
+    # is Euler's gamma to 10 digits, which moves c_H by ~1e-12 relative
+    assert c_H == pytest.approx(4 * np.pi * 0.1 * 20e-6 / (0.5 - 0.5772156649 - np.log(5e-5)), rel=1e-9, abs=0)
+    assert crft.cylinder_head_rotational_drag(0.1, 20e-6, 20e-6) == pytest.approx(4 * np.pi * 0.1 * 4e-10 * 20e-6,
+                                                                                  rel=1e-12, abs=0)
 
 
 def test_bar_widths_follow_eq_4_39():
@@ -142,8 +157,10 @@ def test_reduced_rates_satisfy_every_block_of_eq_4_38(rng, bars, head_radius, wi
               "joint constraints (Eq 4.32)": slice(3, 3 + 2 * (bars - 1)),
               "head constraint (Eq 4.33)": slice(3 + 2 * (bars - 1), 6 + 2 * (bars - 1)),
               "moment balance (Eq 4.37)": slice(6 + 2 * (bars - 1), None)}
+    # round-off: each row sums O(3N) products of size <= scale (measured <= 2e-4 of the bound)
     for name, rows in blocks.items():
         assert np.abs(residual[rows]).max() < 1e-11 * scale, name
+    # the full system's own solve: eps x cond (cond < 1e4 for such chains, test_bar_joint_full) ~ 1e-12
     assert np.allclose(np.linalg.solve(matrix, rhs), X_dot, rtol=1e-9, atol=1e-11 * np.abs(X_dot).max())
 
 
@@ -151,6 +168,7 @@ def test_block_assembly_equals_the_bar_by_bar_sum(rng):
     chain = random_chain(rng, 9)
     q = np.concatenate([[0.3, -0.2], rng.normal(0, 0.7, 9)])
     system = bar_joint.assemble(bar_joint.prepare(chain), q, np.zeros(3), None)
+    # the same sums in another order: round-off (entries up to ~7e2, measured 2e-13)
     assert np.allclose(system.matrix, bar_joint.resistance_by_bars(chain, q), rtol=1e-12, atol=1e-12)
     assert np.allclose(system.matrix, system.matrix.T)
     assert np.all(np.linalg.eigvalsh(system.matrix) > 0)  # a sum of dissipations
@@ -180,6 +198,7 @@ def test_analytic_jacobian_equals_finite_differences(rng, with_flow):
     analytic = np.linalg.solve(system.matrix, bar_joint.residual_jacobian(prepared, q, q_dot, flow))
     h = 1e-6
     numeric = np.column_stack([(rates(q + h * e) - rates(q - h * e)) / (2 * h) for e in np.eye(q.size)])
+    # central differences: truncation ~h^2 = 1e-12, round-off ~eps |rates| / h ~ 2e-10 (relative)
     assert np.abs(analytic - numeric).max() < 1e-7 * np.abs(numeric).max()
 
 
@@ -201,8 +220,9 @@ def test_full_formulation_route_agrees_with_the_reduced_one():
     fast = bar2d.solve_point(case_of(UNIFORM_HEADLESS, bars=5, periods=3, velocity_periods=1, rtol=1e-9))
     full = bar2d.solve_point(case_of(UNIFORM_HEADLESS, bars=5, periods=3, velocity_periods=1, rtol=1e-9,
                                      formulation="full"))
-    assert full.summary["V_ave_um_s"] == pytest.approx(fast.summary["V_ave_um_s"], rel=1e-6)
-    assert full.summary["y0a_um"] == pytest.approx(fast.summary["y0a_um"], rel=1e-6)
+    # two integrations at rtol 1e-9 along different step paths (the full route has a finite-difference Jacobian)
+    assert full.summary["V_ave_um_s"] == pytest.approx(fast.summary["V_ave_um_s"], rel=V_AVE_NOISE * 1e-9)
+    assert full.summary["y0a_um"] == pytest.approx(fast.summary["y0a_um"], rel=Y0A_NOISE * 1e-9)
 
 
 # --- limits the model cannot be tuned to ------------------------------------------------------------------
@@ -261,18 +281,43 @@ def test_a_rigid_flagellum_moves_as_the_rigid_body_drag_says():
     assert abs(reference[2, -1]) > 0.1  # it does turn
 
 
-def test_a_uniform_flow_carries_an_unforced_swimmer_exactly():
+@pytest.mark.parametrize("method", ["BDF", "LSODA"])
+def test_a_uniform_flow_carries_an_unforced_swimmer_exactly(method):
+    """No force in a uniform flow: every bar moves with the fluid and the swimmer stays straight, exactly in
+    exact arithmetic. The rates come from a solve good to (N + 2) eps cond(A) (cond ~ 1e2 here).
+
+    BDF (Newton steps on the exact Jacobian) keeps the straight state to round-off. LSODA starts in its
+    non-stiff Adams mode, in which the joints' fast relaxation amplifies that round-off until its error
+    test stops it (or it switches to BDF): its local error, a weighted RMS over the N + 2 components, stays
+    below 1, so no angle exceeds sqrt(N + 2) atol, atol = 1e-2 rtol (4e-10 rad measured at atol 1e-8), and
+    the relaxation of such a bend moves the head by at most that times l."""
     raw = copy.deepcopy(UNIFORM_HEADLESS)
     raw["head"] = {"shape": "cylinder", "radius": "20 um"}
     raw["actuation"] = {"frequency": "1000 Hz"}
     raw["flow"] = {"velocity_x": "300 um/s", "velocity_y": "-200 um/s"}
-    result = bar2d.solve_point(case_of(raw, bars=6, periods=3, velocity_periods=1))
+    bars, rtol = 6, 1e-6
+    case = case_of(raw, bars=bars, periods=3, velocity_periods=1, method=method, rtol=rtol)
+    result = bar2d.solve_point(case)
     traj = result.tables["trajectory"]
-    assert np.allclose(traj["x_um"], 300 * traj["t_s"], atol=1e-9)
-    assert np.allclose(traj["y_um"], -200 * traj["t_s"], atol=1e-9)
+    t, x, y = (np.asarray(traj[k]) for k in ("t_s", "x_um", "y_um"))
     angles = np.column_stack([traj[k] for k in traj if k.startswith("theta")])
-    assert np.abs(angles).max() < 1e-10  # round-off only
-    assert result.summary["V_ave_um_s"] == pytest.approx(math.hypot(300, 200), rel=1e-9)
+    l_um = 200.0 / (2 * bars)  # the solver's length unit, half a bar
+    speed, window_um = math.hypot(300, 200), math.hypot(300, 200) * 1e-3  # um/s; um over the 1-period window
+    if method == "BDF":
+        model = bar2d.build_model(case)
+        dynamics = bar2d.Dynamics(model)
+        _, system, _ = dynamics.solve_rates(0.0, dynamics.initial())
+        rate = (bars + 2) * EPS * np.linalg.cond(system.matrix) * speed / (l_um * 1000.0)  # rad per period
+        angle_bound = rate * 3.0  # over the 3 periods, without the (strong) relaxation that damps it
+        # each step adds one rounding of the running position; then the unit conversions (a few ulps)
+        position_bound = (result.summary["nfev"] + 10) * EPS * np.abs(np.concatenate([x, y])).max()
+    else:
+        angle_bound = math.sqrt(bars + 2) * bar2d.ATOL_FACTOR * rtol
+        position_bound = angle_bound * l_um
+    assert np.abs(angles).max() < angle_bound
+    assert np.abs(x - 300 * t).max() < position_bound
+    assert np.abs(y + 200 * t).max() < position_bound
+    assert result.summary["V_ave_um_s"] == pytest.approx(speed, rel=2 * position_bound / window_um)
 
 
 def test_an_oscillating_uniform_flow_without_force_is_followed_exactly():
@@ -282,8 +327,11 @@ def test_an_oscillating_uniform_flow_without_force_is_followed_exactly():
     raw["flow"] = {"acoustic": {"amplitude": "5 um", "angle": "30 deg", "phase": "0 deg"}}
     traj = bar2d.solve_point(case_of(raw, bars=4, periods=2, velocity_periods=1, rtol=1e-9)).tables["trajectory"]
     displacement = 5 * (np.cos(2 * np.pi * traj["period"]) - 1)  # A cos(wt) - A cos(0), along the wave
-    assert np.allclose(traj["x_um"], displacement * math.cos(math.radians(30)), atol=1e-6)
-    assert np.allclose(traj["y_um"], displacement * math.sin(math.radians(30)), atol=1e-6)
+    # the ride is integrated from the flow's time-dependent velocity: the position is neutral, so LSODA's
+    # local errors (~rtol A) add up over its steps (measured 20-130 rtol A for rtol 1e-6 to 1e-10)
+    bound = 1e3 * 1e-9 * 5.0
+    assert np.allclose(traj["x_um"], displacement * math.cos(math.radians(30)), rtol=0, atol=bound)
+    assert np.allclose(traj["y_um"], displacement * math.sin(math.radians(30)), rtol=0, atol=bound)
 
 
 def test_rotating_the_whole_problem_rotates_the_answer():
@@ -298,9 +346,11 @@ def test_rotating_the_whole_problem_rotates_the_answer():
     turned = bar2d.solve_point(case_of(raw, bars=8, periods=4, velocity_periods=2, rtol=1e-9))
     b, t = base.tables["trajectory"], turned.tables["trajectory"]
     c, s = math.cos(a), math.sin(a)
+    # two integrations at rtol 1e-9 (the rotated one weighs x and y errors differently): positions good to
+    # ~10 rtol y0a each (measured 4e-7 um, atol 2e-5 um), V_ave to V_AVE_NOISE rtol
     assert np.allclose(t["x_um"], c * b["x_um"] - s * b["y_um"], atol=1e-6 * np.abs(b["y_um"]).max())
     assert np.allclose(t["y_um"], s * b["x_um"] + c * b["y_um"], atol=1e-6 * np.abs(b["y_um"]).max())
-    assert turned.summary["V_ave_um_s"] == pytest.approx(base.summary["V_ave_um_s"], rel=1e-6)
+    assert turned.summary["V_ave_um_s"] == pytest.approx(base.summary["V_ave_um_s"], rel=V_AVE_NOISE * 1e-9)
     assert (turned.summary["heading_deg"] - base.summary["heading_deg"] - angle + 180) % 360 == pytest.approx(180, abs=1e-3)
 
 
@@ -356,8 +406,10 @@ def test_bar_joint_velocity_converges_to_beam1d_massless_with_N():
         assert result.summary["settled"]
         errors.append(abs(result.summary["V_ave_um_s"] / v_beam - 1.0))
     ratios = [earlier / later for earlier, later in zip(errors, errors[1:])]
-    assert min(ratios) > 3.5  # second order in 1/N (measured 5.6, 5.1, 4.5)
-    assert errors[-1] < 0.006  # 0.42 % at N = 40
+    # the discretisation error (the integration's, ~1e3 x 1e-9, is far below): second order in 1/N, the
+    # ratios falling towards 4 (5.6, 5.1, 4.5), and at N = 40 what the N = 20 error over 3.5 allows (0.42 %)
+    assert min(ratios) > 3.5
+    assert errors[-1] < 0.006
 
 
 # --- convergence and cost -----------------------------------------------------------------------------------
@@ -366,7 +418,8 @@ def test_bar_joint_velocity_converges_to_beam1d_massless_with_N():
 def test_V_ave_converges_in_tolerance_and_the_default_meets_0p1_percent():
     reference = bar2d.solve_point(case_of(UNIFORM_HEADLESS, rtol=1e-9)).summary
     default = bar2d.solve_point(case_of(UNIFORM_HEADLESS))
-    assert default.summary["V_ave_um_s"] == pytest.approx(reference["V_ave_um_s"], rel=1e-3)
+    # the README's claim for the default rtol 1e-6, i.e. V_AVE_NOISE rtol (measured 1.3e-4 to 1.6e-4)
+    assert default.summary["V_ave_um_s"] == pytest.approx(reference["V_ave_um_s"], rel=V_AVE_NOISE * 1e-6)
     loose = bar2d.solve_point(case_of(UNIFORM_HEADLESS, rtol=1e-3)).summary
     assert abs(loose["V_ave_um_s"] / reference["V_ave_um_s"] - 1) > abs(default.summary["V_ave_um_s"] / reference["V_ave_um_s"] - 1)
     # cost guard (counts, not seconds): 25 periods at N = 20 with the default tolerance; 3572 and 306 with
@@ -386,8 +439,10 @@ def test_target_amplitude_is_met_and_F_a_reported():
     result = bar2d.solve_point(case_of({**UNIFORM_HEADLESS, "actuation": {
         "frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN"}, "target_y0a": "20 um"}}, bars=10, periods=6,
         velocity_periods=2))
-    assert result.summary["y0a_um"] == pytest.approx(20.0, rel=1e-4)
+    assert result.summary["y0a_um"] == pytest.approx(20.0, rel=1e-4)  # numerics.target_rtol, met by the solve
     assert 2e-6 < result.summary["F_a_N"] < 5e-6
+    # cost guard: two starting solves and three secant steps from 2.7 uN (the same count on every BLAS tried;
+    # y0a's integration noise, ~10 rtol = 1e-5, is below the target's 1e-4)
     assert result.summary["amplitude_solves"] <= 5
 
 
@@ -402,7 +457,9 @@ def test_a_torque_schedule_turns_a_rigid_swimmer_only_while_it_acts():
     R = _rigid_resistance_of(case)
     rate = 2e-15 / (R[2, 2] - R[1, 2] ** 2 / R[1, 1])
     theta, period = np.asarray(traj["theta_1_rad"]), np.asarray(traj["period"])
-    assert np.abs(theta[period <= 1]).max() < 1e-12
+    assert np.abs(theta[period <= 1]).max() < 1e-12  # nothing acts: zero up to round-off
+    # the rigid law holds up to the joints' compliance, first order in 1/E: 1.8e-7 of the turn here (1.8e-8
+    # at 10 E), against the integration's ~10 rtol = 1e-9; allclose adds its default atol 1e-8 rad
     assert np.allclose(theta[period >= 2], rate * 20.0, rtol=1e-7)
     during = (period > 1) & (period < 2)
     assert np.allclose(theta[during], rate * 20.0 * (period[during] - 1), rtol=1e-6)
@@ -420,8 +477,9 @@ def test_prescribed_heave_of_a_rigid_swimmer_needs_the_rigid_body_force():
     expected = 2 * np.pi * 100 * 5e-6 * (bar2d.head_drag(case)[0] + float(model.c_perp[0]) * 200e-6)
     # c_perp omega L^4 / EI = 0.06 here: the flagellum bends a little, which changes the force at O(1e-5)
     assert result.summary["F_a_N"] == pytest.approx(expected, rel=1e-4)
+    # it swims only by bending: V_ave ~ 1/E, 2.1e-5 of the heave speed here (2.1e-6 at 10 E)
     assert result.summary["V_ave_um_s"] < 1e-4 * 2 * np.pi * 100 * 5.0  # against the heave speed, um/s
-    assert result.summary["y0a_um"] == pytest.approx(5.0, rel=1e-6)
+    assert result.summary["y0a_um"] == pytest.approx(5.0, rel=1e-6)  # prescribed: exact up to round-off
 
 
 def test_full_formulation_agrees_in_an_acoustic_flow():
@@ -430,8 +488,10 @@ def test_full_formulation_agrees_in_an_acoustic_flow():
     raw["flow"] = {"velocity_x": "50 um/s", "acoustic": {"amplitude": "2 um", "angle": "60 deg", "wavelength": "1 mm"}}
     fast = bar2d.solve_point(case_of(raw, bars=4, periods=2, velocity_periods=1, rtol=1e-9))
     full = bar2d.solve_point(case_of(raw, bars=4, periods=2, velocity_periods=1, rtol=1e-9, formulation="full"))
-    for key in ("V_ave_um_s", "y0a_um", "heading_deg"):
-        assert full.summary[key] == pytest.approx(fast.summary[key], rel=1e-6), key
+    # two integrations at rtol 1e-9: V_ave and the heading (its direction, rad ~ the same relative noise)
+    # to V_AVE_NOISE rtol, y0a to Y0A_NOISE rtol
+    for key, noise in (("V_ave_um_s", V_AVE_NOISE), ("y0a_um", Y0A_NOISE), ("heading_deg", V_AVE_NOISE)):
+        assert full.summary[key] == pytest.approx(fast.summary[key], rel=noise * 1e-9), key
 
 
 def test_a_torque_ramp_turns_a_rigid_swimmer_quadratically():
@@ -444,7 +504,8 @@ def test_a_torque_ramp_turns_a_rigid_swimmer_quadratically():
     rate_per_torque = 1.0 / (R[2, 2] - R[1, 2] ** 2 / R[1, 1])
     period = np.asarray(traj["period"])
     expected = rate_per_torque * 2e-15 / 2 * 20.0 * period**2 / 2  # integral of tau(t) = tau_max t / (2T)
-    # absolute: the first samples lag the rigid law by the joints' O(1e-11 s) relaxation after t = 0
+    # absolute: the first samples lag the rigid law by the joints' O(1e-11 s) relaxation after t = 0; the
+    # rest is the joints' compliance, 1.8e-7 relative as in the torque-schedule test
     assert np.allclose(traj["theta_1_rad"], expected, rtol=0, atol=1e-6 * expected.max())
 
 
@@ -454,8 +515,9 @@ def test_a_harmonic_carried_schedule_equals_the_harmonic_force():
         "schedule": [{"periods": [0, 3], "value": "3.55 uN"}], "carrier": "harmonic", "phase": "0 deg"}}
     a = bar2d.solve_point(case_of(carried, bars=6, periods=3, velocity_periods=1, rtol=1e-9)).summary
     b = bar2d.solve_point(case_of(UNIFORM_HEADLESS, bars=6, periods=3, velocity_periods=1, rtol=1e-9)).summary
-    assert a["V_ave_um_s"] == pytest.approx(b["V_ave_um_s"], rel=1e-7)
-    assert a["y0a_um"] == pytest.approx(b["y0a_um"], rel=1e-7)
+    # the same force up to round-off, so the two integrations differ only where a step choice flips
+    assert a["V_ave_um_s"] == pytest.approx(b["V_ave_um_s"], rel=V_AVE_NOISE * 1e-9)
+    assert a["y0a_um"] == pytest.approx(b["y0a_um"], rel=Y0A_NOISE * 1e-9)
 
 
 def test_per_bar_K_and_given_coefficients_reproduce_the_single_K():
@@ -463,12 +525,17 @@ def test_per_bar_K_and_given_coefficients_reproduce_the_single_K():
     per_bar = copy.deepcopy(UNIFORM_HEADLESS)
     per_bar["drag"] = {"model": "crft", "K": [3.2] * 5}
     assert bar2d.solve_point(case_of(per_bar, bars=5, periods=3, velocity_periods=1, rtol=1e-9)).summary[
-        "V_ave_um_s"] == pytest.approx(single.summary["V_ave_um_s"], rel=1e-8)  # 12-digit case values
+        "V_ave_um_s"] == pytest.approx(single.summary["V_ave_um_s"], rel=V_AVE_NOISE * 1e-9)
     c_par, c_perp = float(single.tables["bars"]["c_par_Pa_s"][0]), float(single.tables["bars"]["c_perp_Pa_s"][0])
     given = copy.deepcopy(UNIFORM_HEADLESS)
     given["drag"] = {"model": "coefficients", "c_par": f"{c_par!r} Pa*s", "c_perp": f"{c_perp!r} Pa*s"}
-    assert bar2d.solve_point(case_of(given, bars=5, periods=3, velocity_periods=1, rtol=1e-9)).summary[
-        "V_ave_um_s"] == pytest.approx(single.summary["V_ave_um_s"], rel=1e-8)  # 12-digit case values
+    run = bar2d.solve_point(case_of(given, bars=5, periods=3, velocity_periods=1, rtol=1e-9))
+    # the case keeps 12 significant digits (<= 5e-12 relative), so the drag is the same ...
+    for key, value in (("c_par_Pa_s", c_par), ("c_perp_Pa_s", c_perp)):
+        np.testing.assert_allclose(run.tables["bars"][key], value, rtol=1e-11, atol=0)
+    # ... and V_ave differs by the integration's noise where a step choice flips (2e-8 with OpenBLAS's
+    # Prescott kernels, 1e-10 to 1e-8 with others)
+    assert run.summary["V_ave_um_s"] == pytest.approx(single.summary["V_ave_um_s"], rel=V_AVE_NOISE * 1e-9)
 
 
 def test_y0a_follows_the_oscillation_whatever_the_drift():
@@ -483,4 +550,4 @@ def test_y0a_follows_the_oscillation_whatever_the_drift():
     assert result.summary["y0a_um"] == pytest.approx((y.max() - y.min()) / 2, rel=0.02)
     raw["actuation"]["target_y0a"] = "0.01 um"
     solved = bar2d.solve_point(Bar2DCase.model_validate(raw)).summary
-    assert solved["y0a_um"] == pytest.approx(0.01, rel=1e-4) and solved["F_a_N"] > 0
+    assert solved["y0a_um"] == pytest.approx(0.01, rel=1e-4) and solved["F_a_N"] > 0  # target_rtol

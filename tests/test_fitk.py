@@ -56,6 +56,7 @@ def test_forms_against_hand_values():
 def test_initial_coefficients_are_exact_for_exact_data(form, truth):
     x = np.linspace(5.0, 70.0, 7) if form == "rational" else np.linspace(0.05, 0.07, 5)
     K = k_formulas.evaluate_form(form, x, *truth)
+    # a linear least-squares solve on exact data: round-off times its conditioning (measured 6e-14)
     np.testing.assert_allclose(k_formulas.initial_coefficients(form, x, K), truth, rtol=1e-8)
 
 
@@ -75,7 +76,9 @@ def test_window_velocity_of_a_straight_path():
 def test_position_error_of_shifted_and_identical_paths():
     t = np.linspace(0.0, 1.0, 11)
     path = np.column_stack([t, t**2])
-    np.testing.assert_allclose(k_formulas.position_error(t, path, t, path + 7.0, 2.0), 0.0, atol=1e-15)  # origins removed
+    # origins removed: (path + 7) - 7 keeps the rounding of adding 7, <= eps x 8 per coordinate, over L = 2
+    eps = np.finfo(float).eps
+    np.testing.assert_allclose(k_formulas.position_error(t, path, t, path + 7.0, 2.0), 0.0, atol=2 * 8 * eps / 2.0)
     stretched = np.column_stack([2 * t, t**2])
     np.testing.assert_allclose(k_formulas.position_error(t, stretched, t, path, 2.0), t / 2.0)
 
@@ -91,7 +94,7 @@ def test_regression_recovers_known_coefficients_within_their_uncertainty(rng, fo
     noise = 0.02
     K = k_formulas.evaluate_form(form, x, *truth) + rng.normal(0.0, noise, x.size)
     fitted = fitk.regress(form, x, K)
-    for name, value in zip(("a", "b", "c", "d"), truth):
+    for name, value in zip(("a", "b", "c", "d"), truth):  # 4 standard errors (seeded noise)
         assert abs(fitted.coefficients[name] - value) < 4 * fitted.uncertainty[name], name
     assert 0.9 < fitted.r_squared <= 1.0
     assert fitted.points == x.size and fitted.x_range == (x.min(), x.max())
@@ -109,6 +112,8 @@ def test_table4_1_regression_gives_the_published_coefficients_back(tmp_path):
     published = {f["name"]: f for f in yaml.safe_load((CONFIGS / "k-formulas" / "table4-1.yaml").read_text())["formulas"]}
     assert len(run.result["regression"]) == 11 and len(published) == 12
     for entry in run.result["regression"]:
+        # the K points carry 10 significant digits and curve_fit stops at xtol 1.5e-8; the rational forms'
+        # conditioning makes that up to 1.3e-7 of a coefficient (d = 0.12 of fig4-13-beta-f)
         for name, value in published[entry["name"]]["coefficients"].items():
             assert entry["coefficients"][name] == pytest.approx(value, rel=1e-6, abs=1e-9), (entry["name"], name)
         assert entry["r_squared"] == pytest.approx(1.0)
@@ -140,16 +145,25 @@ def fit_file(tmp_path: Path, rows: list[str], base: dict, **fit) -> Path:
 
 
 def test_round_trip_recovers_K_from_both_csv_forms(tmp_path):
+    """v_rtol is the default 1e-4, which the integration can reach: V_CRFT(K) jitters by up to ~3e-5 at rtol
+    1e-6 (test_V_of_K_is_smooth_to_the_integrators_noise), so a fit to 1e-5 stalls on that noise (README)."""
     truth = synthetic_fsi(tmp_path, CHEAP)
     V = truth.result["V_ave_um_s"]
     rows = [f"table-form,200,1000,2.7,{V!r},", "series-form,200,1000,2.7,,synthetic-head.csv"]
-    run = api.fitk(fit_file(tmp_path, rows, CHEAP), runs_root=tmp_path / "runs", jobs=1)
+    v_rtol = 1e-4
+    run = api.fitk(fit_file(tmp_path, rows, CHEAP, v_rtol=v_rtol), runs_root=tmp_path / "runs", jobs=1)
     fits = {fit["case"]: fit for fit in run.result["fits"]}
     for label in ("table-form", "series-form"):
+        # the fit stops once |V_CRFT / V_FSI - 1| < v_rtol; the smooth V(K) can be off by that plus twice the
+        # jitter (the target is itself one sample of it): |dK| <= (1e-4 + 6e-5) / (dlnV/dK = 0.22) = 7e-4,
+        # 3e-4 of K_TRUE
+        assert fits[label]["converged"], label
+        assert abs(fits[label]["rel_error"]) < v_rtol, label
         assert fits[label]["K"] == pytest.approx(K_TRUE, rel=1e-3), label
-        assert abs(fits[label]["rel_error"]) < 1e-5
         assert fits[label]["drag"] == "crft" and fits[label]["second_moment"] == "out_of_plane"
-    assert fits["series-form"]["V_fsi_um_s"] == pytest.approx(V, rel=1e-9)  # the same window of periods
+    # the same window of periods, read back from the CSV: x + 123 um and back costs ~eps x 123 um, 1e-13 of
+    # the window's ~0.3 um
+    assert fits["series-form"]["V_fsi_um_s"] == pytest.approx(V, rel=1e-9)
     assert fits["series-form"]["max_position_error"] < 1e-4  # the model retraces the "FSI" path
     assert fits["table-form"]["solves"] <= 8  # cost guard: bracket + brentq
     for name in ("fits", "evaluations", "trajectories"):
@@ -167,19 +181,25 @@ def test_round_trip_with_the_amplitude_solved_for(tmp_path):
     run = api.fitk(fit_file(tmp_path, rows, base, v_rtol=1e-4), runs_root=tmp_path / "runs", jobs=1)
     fit = run.result["fits"][0]
     assert fit["K"] == pytest.approx(K_TRUE, rel=1e-3)
-    assert fit["y0a_um"] == pytest.approx(20.0, rel=1e-4)
+    assert fit["y0a_um"] == pytest.approx(20.0, rel=1e-4)  # solved to v_rtol / 4 = 2.5e-5
 
 
 def test_shared_K_of_two_rows_made_with_one_K(tmp_path):
+    """At rtol 1e-7 V_CRFT(K) jitters by < 1e-5 (7e-6 over K = 2.5 +- 0.05), so v_rtol = 1e-5 is reachable
+    (at the default 1e-6 the row fits stall on a jitter of ~3e-5)."""
+    base = copy.deepcopy(CHEAP)
+    base["numerics"] = {**base["numerics"], "rtol": 1e-7}
     rows = []
     for label, amplitude in (("weak", "2.0"), ("strong", "3.0")):
-        case = copy.deepcopy(CHEAP)
+        case = copy.deepcopy(base)
         case["actuation"]["force_y"]["amplitude"] = f"{amplitude} uN"
         truth = synthetic_fsi(tmp_path, case, with_series=False)
         rows.append(f"{label},200,1000,{amplitude},{truth.result['V_ave_um_s']!r},")
-    path = fit_file(tmp_path, rows, CHEAP, mode="shared", v_rtol=1e-5)
+    path = fit_file(tmp_path, rows, base, mode="shared", v_rtol=1e-5)
     run = api.fitk(path, runs_root=tmp_path / "runs", jobs=2)
     assert run.result["shared"]["K"] == pytest.approx(K_TRUE, rel=1e-3)
+    # the rows were made with one K, so what is left is twice the jitter (each target is one sample of it)
+    # plus the K tolerance's share, dlnV/dK x v_rtol x K = 0.22 x 2.5e-5: <= 2e-5 (measured 2e-6)
     assert run.result["shared"]["rms_rel_error"] < 1e-4
     for fit in run.result["fits"]:
         assert fit["K"] == pytest.approx(K_TRUE, rel=1e-3)
@@ -192,6 +212,7 @@ def test_V_of_K_is_smooth_to_the_integrators_noise():
     V = np.array([curve(k) for k in K])
     slope = np.polyfit(K, V, 1)
     jitter = np.abs(V - np.polyval(slope, K)).max() / V.mean()
+    # the premise of the default v_rtol (1e-4): measured 1-2e-5 here, 3e-5 over K = 2.5 +- 0.05 (~30 rtol)
     assert jitter < 1e-4
     assert slope[0] > 0  # V rises with K here (c_perp grows faster than c_par, Eq 4.12/4.20)
 
@@ -236,6 +257,7 @@ def test_bar2d_with_a_formula_equals_the_K_it_gives(tmp_path):
     plain["flagellum"]["taper"] = taper
     plain["drag"]["K"] = -1.29 * taper + 6.43
     by_value = api.bar2d(plain, runs_root=tmp_path)
+    # the same K (both 12-digit case values, 5.785): the same integration, so V_ave agrees to round-off
     assert by_formula.result["V_ave_um_s"] == pytest.approx(by_value.result["V_ave_um_s"], rel=1e-9)
     assert by_formula.result["drag"]["K_formula"]["name"] == "fig4-12-taper"
     assert by_formula.case_hash != by_value.case_hash
@@ -312,7 +334,7 @@ def test_a_fitk_regression_file_feeds_a_bar2d_case_and_a_sweep(tmp_path):
     case["flagellum"]["taper"] = 0.5
     case["drag"]["K"] = {"from": str(fit.run_dir / "regression.yaml"), "name": "fig4-12-taper"}
     run = api.bar2d(case, runs_root=tmp_path)
-    assert run.result["drag"]["K"] == pytest.approx(-1.29 * 0.5 + 6.43, rel=1e-9)
+    assert run.result["drag"]["K"] == pytest.approx(-1.29 * 0.5 + 6.43, rel=1e-9)  # 12-digit values
     base = tmp_path / "base.yaml"
     case["drag"]["K"]["from"] = "formulas.yaml"  # relative to the base case file
     (tmp_path / "formulas.yaml").write_text((fit.run_dir / "regression.yaml").read_text())
