@@ -183,10 +183,11 @@ def _base(spec, folder: Path) -> tuple[dict, float]:
     """The base bar2d case, normalised, and the K it starts from."""
     from afms_cli.cases.bar2d import Bar2DCase
     from afms_cli.cases.load import _validate, read_one_case, under
+    from afms_cli.registry import case_models
 
     base_raw = read_one_case(spec.base, folder, "base", "a fit's base is one bar2d case; the FSI rows are its variations")
     try:
-        base = _validate(base_raw, Bar2DCase, "")
+        base = _validate(base_raw, Bar2DCase, "", case_models)
     except CaseError as error:
         raise CaseError([under("base", problem) for problem in error.problems]) from None
     if base.drag.model != "crft":

@@ -100,3 +100,8 @@ SOLVERS: dict[str, SolverEntry] = {
                     runner="afms_cli.compare_exp:run_compare_exp", plot="afms_cli.plots.compare_exp:plot_run"),
     )
 }
+
+
+def case_models() -> dict:
+    """{command: case model class} of every command validated by runs.run (imports the case modules)."""
+    return {name: entry.load("case_model") for name, entry in SOLVERS.items() if entry.case_model is not None}

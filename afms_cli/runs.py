@@ -19,7 +19,7 @@ from typing import Any, Callable
 from afms_cli import MODEL_VERSION, __version__
 from afms_cli.errors import AfmsError, NotBuiltError, SolverError
 from afms_cli.provenance import code_digest
-from afms_cli.registry import SOLVERS
+from afms_cli.registry import SOLVERS, case_models
 from afms_cli.store import (
     SCHEMA_VERSION,
     SUMMARY_FILE,
@@ -116,7 +116,7 @@ def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs"
         return entry.load("runner")(case, runs_root=runs_root, force=force, progress=progress)
     from afms_cli.cases.load import load_case
 
-    loaded = load_case(case, entry.load("case_model"), entry.ignored_sections)
+    loaded = load_case(case, entry.load("case_model"), entry.ignored_sections, others=case_models)
     normalised = loaded.normalised()
     key = case_key(command, loaded.identity())
     store = RunStore(runs_root)

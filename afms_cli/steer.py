@@ -37,6 +37,7 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
     from afms_cli.cases.bar2d import Bar2DCase
     from afms_cli.cases.load import _validate, command_of_case, format_validation_error, read_one_case, read_yaml, under
     from afms_cli.cases.steer import SteerFile
+    from afms_cli.registry import case_models
 
     origin = None if isinstance(source, dict) else str(source)
     raw = copy.deepcopy(source) if isinstance(source, dict) else read_yaml(source, "steering file")
@@ -47,7 +48,7 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
         except ValidationError as error:
             raise CaseError(format_validation_error(error, model_cls=SteerFile)) from None
         swimmer_raw = read_one_case(spec.swimmer, folder, "swimmer", "the swimmer is one bar2d case")
-        other = command_of_case(swimmer_raw, exclude=Bar2DCase)
+        other = command_of_case(swimmer_raw, case_models(), exclude=Bar2DCase)
         if other is not None:
             raise CaseError(f"swimmer: this is an afms {other} case; afms steer steers a bar2d swimmer: give a bar2d case")
         actuation = swimmer_raw.get("actuation")

@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from afms_cli.errors import AfmsError, CaseError, shorten
-from afms_cli.registry import SOLVERS
+from afms_cli.registry import SOLVERS, case_models
 from afms_cli.runs import RunResult, check_finite, draw_plots, quiet, quietly_closed, summary_header
 from afms_cli.store import (
     SUMMARY_FILE,
@@ -113,7 +113,7 @@ def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", forc
         raise CaseError(f"--jobs: must be >= 1, got {execution.jobs}")
     if execution.backend == "dask" and not execution.scheduler:
         raise CaseError("--backend dask needs --scheduler ADDRESS (the Dask scheduler, e.g. tcp://host:8786)")
-    sweep = load_sweep(source, _case_model, _ignored_sections, _result_keys)
+    sweep = load_sweep(source, _case_model, _ignored_sections, _result_keys, others=case_models)
     points_key = case_key("sweep", sweep.identity())  # the points: chunks, lock, the table
     key = case_key("sweep", sweep.identity(with_reports=True))  # the run folder: points and reports
     store = RunStore(runs_root)

@@ -16,7 +16,7 @@ import copy
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, ClassVar, Literal
+from typing import Any, Callable, ClassVar, Literal, Mapping
 
 from pydantic import BaseModel, Field, ValidationError
 
@@ -361,7 +361,8 @@ def _scan_values(scan: Scan) -> list[Any]:
     return [f"{float(value)!r} {unit}" if unit else float(value) for value in grid]
 
 
-def load_case(source: str | Path | dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...] = ()) -> LoadedCase:
+def load_case(source: str | Path | dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...] = (),
+              others: OtherModels | None = None) -> LoadedCase:
     """Validate a case file (or mapping) against `model_cls` and expand its scan and series.
 
     Parameters
@@ -373,6 +374,8 @@ def load_case(source: str | Path | dict, model_cls: type[BaseModel], ignore_sect
     ignore_sections : tuple of str
         Top-level sections other commands use, dropped without error (e.g. `head` ignores
         `flagellum`).
+    others : callable, optional
+        The other commands' case models (`OtherModels`): a case of one of them is named in one line.
 
     Returns
     -------
@@ -388,12 +391,12 @@ def load_case(source: str | Path | dict, model_cls: type[BaseModel], ignore_sect
     folder = Path(source).parent if origin is not None else Path.cwd()
     try:
         raw = resolve_references(raw, folder)
-        return _load(raw, model_cls, ignore_sections)
+        return _load(raw, model_cls, ignore_sections, others)
     except CaseError as error:
         raise CaseError(error.problems, source=origin) from None
 
 
-def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...]) -> LoadedCase:
+def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...], others: OtherModels | None) -> LoadedCase:
     raw = {key: value for key, value in raw.items() if key not in ignore_sections}
     expansion = {key: raw.pop(key) for key in EXPANSION_KEYS if key in raw}
     if "series" in expansion and not isinstance(expansion["series"], list):
@@ -411,7 +414,7 @@ def _load(raw: dict, model_cls: type[BaseModel], ignore_sections: tuple[str, ...
         for path in member.set:
             _check_path(model_cls, path, f"series[{i}].set")
 
-    base = _validate(raw, model_cls, "")
+    base = _validate(raw, model_cls, "", others)
     values = _scan_values(scan) if scan is not None else [None]
     if len(values) * max(1, len(series_list)) > MAX_POINTS:
         raise CaseError(f"scan x series expands to more than {MAX_POINTS} points; use afms sweep")
@@ -475,11 +478,17 @@ def _scan_readback(case: BaseModel, path: str) -> tuple[Any, str | None]:
     return value, None
 
 
-def _validate(raw: dict, model_cls: type[BaseModel], where: str) -> BaseModel:
+#: What names the other commands' case models: a callable returning {command: case model class}, called only
+#: when a case does not validate (the registry's `case_models`, passed in by the layers above).
+OtherModels = Callable[[], Mapping[str, type[BaseModel]]]
+
+
+def _validate(raw: dict, model_cls: type[BaseModel], where: str, others: OtherModels | None = None) -> BaseModel:
     try:
         return model_cls.model_validate(raw)
     except ValidationError as error:
-        lines = case_problems(error, raw, model_cls) if not where else format_validation_error(error, model_cls=model_cls)
+        lines = case_problems(error, raw, model_cls, others) if not where else \
+            format_validation_error(error, model_cls=model_cls)
         if where:
             lines = [f"[{where}] {line}" for line in lines]
         raise CaseError(lines) from None
@@ -493,24 +502,20 @@ def under(where: str, problem: str) -> str:
     return f"{where}.{problem}" if is_path else f"{where}: {problem}"
 
 
-def case_problems(error: ValidationError, raw: Any, model_cls: type[BaseModel]) -> list[str]:
+def case_problems(error: ValidationError, raw: Any, model_cls: type[BaseModel], others: OtherModels | None = None) -> list[str]:
     """The lines of a case that does not validate; one line if it is another command's case.
 
     A beam1d case given where a bar2d case is expected fails on a dozen fields; what is wrong is that it is
-    the other command's case, and that is what the user is told (`command_of_case`).
+    the other command's case, and that is what the user is told (`command_of_case`, with `others`).
     """
-    other = command_of_case(raw, exclude=model_cls)
-    if other is not None:
-        expected = next((name for name, cls in _case_models() if _related(cls, model_cls)), model_cls.__name__)
-        return [f"this is an afms {other} case, not an afms {expected} case (it validates as {other}): run "
-                f"`afms {other}` on it, or give a {expected} case here"]
+    if others is not None:
+        models = others()
+        other = command_of_case(raw, models, exclude=model_cls)
+        if other is not None:
+            expected = next((name for name, cls in models.items() if _related(cls, model_cls)), model_cls.__name__)
+            return [f"this is an afms {other} case, not an afms {expected} case (it validates as {other}): run "
+                    f"`afms {other}` on it, or give a {expected} case here"]
     return format_validation_error(error, model_cls=model_cls)
-
-
-def _case_models() -> list[tuple[str, type[BaseModel]]]:
-    from afms_cli.registry import SOLVERS
-
-    return [(name, entry.load("case_model")) for name, entry in SOLVERS.items() if entry.case_model is not None]
 
 
 def _related(a: type, b: type) -> bool:
@@ -518,11 +523,11 @@ def _related(a: type, b: type) -> bool:
     return issubclass(a, b) or issubclass(b, a)
 
 
-def command_of_case(raw: Any, exclude: type[BaseModel] | None = None) -> str | None:
+def command_of_case(raw: Any, models: Mapping[str, type[BaseModel]], exclude: type[BaseModel] | None = None) -> str | None:
     """The command whose case model `raw` validates against as it stands (no section dropped), if any."""
     if not isinstance(raw, dict):
         return None
-    for name, cls in _case_models():
+    for name, cls in models.items():
         if exclude is not None and _related(cls, exclude):
             continue
         try:

@@ -320,7 +320,7 @@ def _spec_as_file(axis: SweepAxis):
 
 
 def load_sweep(source: str | Path | dict, model_for: Any, ignored_sections_for: Any,
-               result_keys_for: Any = lambda command: ()) -> Sweep:
+               result_keys_for: Any = lambda command: (), others: Any = None) -> Sweep:
     """Validate and normalise a sweep file (or mapping).
 
     Parameters
@@ -332,6 +332,8 @@ def load_sweep(source: str | Path | dict, model_for: Any, ignored_sections_for: 
         command name -> the sections it ignores.
     result_keys_for : callable
         command name -> its numeric headline results (what may be optimised or reported; empty: unchecked).
+    others : callable, optional
+        () -> {command: case model}: a base that is another command's case is named in one line.
 
     Raises
     ------
@@ -342,12 +344,12 @@ def load_sweep(source: str | Path | dict, model_for: Any, ignored_sections_for: 
     raw = dict(source) if isinstance(source, dict) else read_yaml(source)
     folder = Path(source).parent if origin is not None else Path.cwd()
     try:
-        return _load_sweep(raw, folder, model_for, ignored_sections_for, result_keys_for)
+        return _load_sweep(raw, folder, model_for, ignored_sections_for, result_keys_for, others)
     except CaseError as error:
         raise CaseError(error.problems, source=origin) from None
 
 
-def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for, result_keys_for) -> Sweep:
+def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for, result_keys_for, others) -> Sweep:
     try:
         sweep_file = SweepFile.model_validate(raw)
     except ValidationError as error:
@@ -355,7 +357,7 @@ def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for, result
     model_cls = model_for(sweep_file.command)
     base_raw = read_one_case(sweep_file.base, folder, "base", "a sweep's base case is one case; sweep with 'axes' instead")
     base_raw = {key: value for key, value in base_raw.items() if key not in ignored_sections_for(sweep_file.command)}
-    base = _validate(model_cls, base_raw, "base")
+    base = _validate(model_cls, base_raw, "base", others)
     base_normal = base.model_dump(mode="json", exclude_none=True)
 
     axes = [_axis(i, axis, base_normal, model_cls) for i, axis in enumerate(sweep_file.axes)]
@@ -407,11 +409,11 @@ def _load_sweep(raw: dict, folder: Path, model_for, ignored_sections_for, result
                  chunk_points=sweep_file.chunk_points, reports=reports, route=sweep_file.route)
 
 
-def _validate(model_cls, raw: dict, where: str):
+def _validate(model_cls, raw: dict, where: str, others=None):
     try:
         return model_cls.model_validate(raw)
     except ValidationError as error:
-        lines = case_problems(error, raw, model_cls)
+        lines = case_problems(error, raw, model_cls, others)
         raise CaseError([under(where, line) if where else line for line in lines]) from None
 
 
