@@ -3,9 +3,9 @@
 * maximum: for each value of `x` (and of `lines`, if given), the largest `value` over the other axes;
   with `fit: power_law`, the least-squares line log10(max) = a + slope log10(x) over all lines, and the
   spread of the maxima across lines at each x, (max - min) / mean (Fig 3-26's "distributional error").
-* band: along `x`, for each value of `lines`, the widest run of consecutive points with value >=
-  threshold, its edges refined by linear interpolation to the threshold crossing (the satisfactory
-  frequency band of Sec 3.7).
+* band: along `x`, for each value of `lines`, the widest run of consecutive x values whose largest `value`
+  over the other axes is >= threshold, its edges refined by linear interpolation to the threshold crossing
+  (the satisfactory frequency band of Sec 3.7).
 
 Contour and line reports are plots only (afms_cli.plots.sweep) and reduce to nothing here.
 """
@@ -57,12 +57,16 @@ def maximum(frame, x: str, value: str, lines: str | None, fit: str) -> dict:
 
 
 def widest_bands(frame, x: str, value: str, threshold: float, lines: str | None) -> dict:
-    """Per line, the widest interval along x where value >= threshold (edges interpolated)."""
+    """Per line, the widest interval along x where value >= threshold (edges interpolated).
+
+    At each x the value is the largest over the sweep's other axes (a sweep with only x and lines has one
+    point there); a point whose value is null (failed) is below any threshold.
+    """
     groups = [(None, frame)] if lines is None else list(frame.groupby(lines, sort=True))
     bands = []
     for label, part in groups:
-        part = part.sort_values(x)
-        xs, ys = part[x].to_numpy(float), part[value].to_numpy(float)
+        along = part.groupby(x, sort=True)[value].max()  # over the other axes, as the band plot draws it
+        xs, ys = along.index.to_numpy(float), along.to_numpy(float)
         band = _widest_run(xs, ys, threshold)
         entry = {"line": None if label is None else _plain(label)}
         if band is None:

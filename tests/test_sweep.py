@@ -452,6 +452,19 @@ def test_band_reduction_interpolates_its_edges():
     assert result["widest"]["line"] == 1.0
 
 
+def test_band_reduction_takes_the_largest_value_over_the_other_axes():
+    """Regression test for issue #14's plot review: with a third axis the rows of every value of it were
+    sorted into one run along x, so a band reported 292-306 where the plotted maxima were above from 290."""
+    from afms_cli.sweep_report import widest_bands
+
+    x = np.linspace(280, 320, 41)
+    low = 1 - ((x - 300) / 10) ** 2  # above 0 on 290-310
+    frame = pd.DataFrame({"x": np.tile(x, 2), "other": np.repeat([0.0, 1.0], x.size),
+                          "v": np.concatenate([low, low - 5.0])})
+    band = widest_bands(frame, "x", "v", 0.0, None)["bands"][0]
+    assert band["low"] == pytest.approx(290.0) and band["high"] == pytest.approx(310.0)  # exact: linear crossing
+
+
 def test_power_law_fit_recovers_the_exponent():
     from afms_cli.sweep_report import maximum
 
