@@ -60,6 +60,7 @@ chapter4:
 	$(AFMS) bar2d configs/fig4-2.yaml
 	$(AFMS) bar2d configs/fig4-3.yaml
 	$(AFMS) bar2d configs/sec4-5.yaml
+	$(AFMS) bar2d configs/tethered-heave.yaml
 	$(AFMS) sweep configs/fig4-7.yaml
 	$(AFMS) fitk configs/fsi/fig4-8.yaml
 	$(AFMS) fitk configs/fsi/sec4-2.yaml

@@ -160,7 +160,12 @@ def _check_regressions(spec, rows: list[FitRow]) -> None:
     for i, item in enumerate(spec.regression):
         if item.points != "fits":
             continue
-        _check_points(i, item, [regressor(case, item.x, 1.0) for case in cases])
+        values = [regressor(case, item.x, 1.0) for case in cases]
+        missing = [row.label for row, value in zip(rows, values) if value is None]
+        if missing:
+            raise CaseError(f"regression[{i}] ({item.name}): x = beta is mu f / E, and case {missing[0]!r} gives "
+                            "flagellum.bending_stiffness instead of material.youngs_modulus")
+        _check_points(i, item, values)
         conventions = {case.flagellum.second_moment if case.flagellum.section == "rectangular" else None
                        for case in cases}
         if len(conventions) > 1:

@@ -269,11 +269,20 @@ def test_an_absurd_resonance_index_fails_clearly(tmp_path, app):
     assert "implausible input: groups.omega_ns" in line
 
 
-def test_an_absurd_initial_angle_fails_clearly(tmp_path, app):
+def test_an_absurd_angle_is_refused(tmp_path, app):
+    """Item 2.4: 1e300 deg has no direction in floating point (its spacing there is 1e284 deg): refused."""
     raw = {**copy.deepcopy(BAR), "initial": {"angle": "1e300 deg"}}
-    line = refused(invoke(app, "bar2d", write(tmp_path, raw), "--runs", tmp_path / "runs"), "bar2d failed",
+    refused(invoke(app, "bar2d", write(tmp_path, raw), "--runs", tmp_path / "runs"),
+            "initial.angle: must be <= 1e+09 deg, got 1e+300 deg (beyond it a double cannot place the direction)",
+            tmp_path / "runs")
+
+
+def test_an_implausible_bar2d_case_that_overflows_names_its_implausible_value(tmp_path, app):
+    raw = copy.deepcopy(BAR)
+    raw["material"]["youngs_modulus"] = "1e300 Pa"
+    line = refused(invoke(app, "bar2d", write(tmp_path, raw), "--runs", tmp_path / "runs"), "E=1e+300 Pa",
                    tmp_path / "runs", code=1)
-    assert "implausible input: initial.angle" in line
+    assert "implausible input: material.youngs_modulus = 1e+300 Pa" in line
 
 
 def test_a_heave_larger_than_the_flagellum_is_refused(tmp_path, app):
@@ -397,6 +406,19 @@ def test_an_unreachable_dask_scheduler_is_bad_input(tmp_path, app):
     result = invoke(app, "sweep", write(tmp_path, SWEEP), "--runs", tmp_path / "runs", "--backend", "dask",
                     "--scheduler", "tcp://127.0.0.1:9")
     refused(result, "--scheduler tcp://127.0.0.1:9: cannot connect to a Dask scheduler", tmp_path / "runs")
+
+
+def test_a_beta_regression_of_cases_given_by_their_bending_stiffness_is_refused(tmp_path, app, monkeypatch):
+    """beta = mu f / E has no E when a case gives E I (flagellum.bending_stiffness): refused before any solve."""
+    never_solve(monkeypatch, "afms_cli.solvers.bar2d")
+    base = copy.deepcopy(BAR)
+    base["material"] = {"viscosity": "10 Pa*s"}
+    base["flagellum"]["bending_stiffness"] = "5.76e-14 N*m^2"
+    (tmp_path / "fsi.csv").write_text("case,mu_Pa_s,V_ave_um_s\na,0.1,380\nb,0.2,300\n")
+    fit = {"base": base, "fsi": {"table": "fsi.csv", "columns": {"mu_Pa_s": "fluid.viscosity"}},
+           "fit": {"mode": "per_case"}, "regression": [{"name": "b", "x": "beta", "form": "linear", "points": "fits"}]}
+    refused(invoke(app, "fitk", write(tmp_path, fit, "fit.yaml"), "--runs", tmp_path / "runs"),
+            "regression[0] (b): x = beta is mu f / E, and case 'a' gives flagellum.bending_stiffness", tmp_path / "runs")
 
 
 # --------------------------------------------------------------------------------------- 2.11 messages

@@ -62,7 +62,7 @@ class QuantityInfo:
 
 
 def quantity(kind: str, unit: str | None, *, gt=None, ge=None, lt=None, le=None, bare_allowed: bool = True,
-             plausible: tuple[float, float] | None = None):
+             plausible: tuple[float, float] | None = None, bounds_reason: str | None = None):
     """An Annotated float type for a physical quantity (or, with unit None, a dimensionless number).
 
     Parameters
@@ -79,6 +79,8 @@ def quantity(kind: str, unit: str | None, *, gt=None, ge=None, lt=None, le=None,
     plausible : (low, high), optional
         Plausible magnitudes (default: PLAUSIBLE_RANGES[kind], if any); outside them a case runs with a
         warning (`implausible_values`).
+    bounds_reason : str, optional
+        Why the bounds are what they are, added to the message of a value outside them.
     """
     shown_unit = unit or ""
 
@@ -98,7 +100,7 @@ def quantity(kind: str, unit: str | None, *, gt=None, ge=None, lt=None, le=None,
             raise ValueError(f"must be a finite {kind}, got {value!r}")
         message = _bounds_message(magnitude, shown_unit, gt, ge, lt, le)
         if message:
-            raise ValueError(message)
+            raise ValueError(f"{message} ({bounds_reason})" if bounds_reason else message)
         return round_significant(magnitude)
 
     info = QuantityInfo(kind, unit, plausible if plausible is not None else PLAUSIBLE_RANGES.get(kind))
@@ -181,4 +183,7 @@ Speed = quantity("speed", "m/s", gt=0.0)
 HeaveCoefficient = quantity("heave coefficient K_u", "m/(Pa*s)", ge=0.0)
 PitchCoefficient = quantity("pitch coefficient K_theta", "rad/(Pa*s)", ge=0.0)
 AngleAmplitude = quantity("angle", "rad", ge=0.0, bare_allowed=False)
-Phase = quantity("phase angle", "deg", bare_allowed=False)
+#: Largest |angle| (deg): beyond it a double cannot place a direction to 1e-6 deg (its spacing there is 2e-7 deg).
+MAX_ANGLE_DEG = 1e9
+Phase = quantity("phase angle", "deg", bare_allowed=False, ge=-MAX_ANGLE_DEG, le=MAX_ANGLE_DEG,
+                 bounds_reason="beyond it a double cannot place the direction")

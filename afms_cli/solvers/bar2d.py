@@ -57,7 +57,7 @@ from afms_cli.cases.k_formula import KFormula
 from afms_cli.errors import SolverError
 from afms_cli.physics import bar_joint, bar_joint_full, crft, k_formulas, uniform
 from afms_cli.physics.drag import rft_drag_coefficients
-from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case
+from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case, plausibility_warnings
 
 #: Absolute tolerance relative to rtol (state in units of l and rad).
 ATOL_FACTOR = 1e-2
@@ -280,7 +280,7 @@ def build_model(case: Bar2DCase) -> Model:
     scales = Scales(l, case.actuation.frequency, case.fluid.viscosity)
     mu, f = scales.viscosity, scales.frequency
     widths = crft.bar_widths(flagellum.width, flagellum.taper, flagellum.taper_power, bars)  # Eq 4.39
-    I = crft.second_moment(flagellum.section, widths, flagellum.depth, flagellum.second_moment)
+    I = bar_second_moments(case)
     joint_I = 0.5 * (I[:-1] + I[1:])  # Eq 4.35, the mean of neighbouring bars
     modulus = bending_modulus(case, I)
     c_par, c_perp, K = drag_coefficients(case, widths)
@@ -320,6 +320,13 @@ def build_model(case: Bar2DCase) -> Model:
         c_par=c_par, c_perp=c_perp, K=K,
         head_reynolds=reynolds, breakpoints=tuple(t for t in breakpoints if 0 < t < case.numerics.periods),
     )
+
+
+def bar_second_moments(case: Bar2DCase) -> np.ndarray:
+    """I_i of each bar (m^4), shape (N,): the section at the bar's width (Eq 4.39) and the case's convention."""
+    flagellum = case.flagellum
+    widths = crft.bar_widths(flagellum.width, flagellum.taper, flagellum.taper_power, case.numerics.bars)
+    return crft.second_moment(flagellum.section, widths, flagellum.depth, flagellum.second_moment)
 
 
 def bending_modulus(case: Bar2DCase, second_moments: np.ndarray) -> float:
@@ -793,7 +800,7 @@ def solve_point(case: Bar2DCase, progress: Callable[[str], None] = lambda messag
     SolverError
         If the integration fails or blows up (naming the time, the period and the case).
     """
-    with naming_the_case("bar2d", describe(case)):
+    with naming_the_case("bar2d", describe(case), case):
         return _solve_point(case, progress)
 
 
@@ -944,4 +951,4 @@ def validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) ->
 
     warnings += [ValidityWarning(bound, message) for bound, message in
                  master_warnings(case.material, case.actuation.frequency)]  # a master curve outside its data (Sec 5.2)
-    return warnings
+    return warnings + plausibility_warnings(case)

@@ -180,10 +180,15 @@ def predict(command: str, case_json: dict, measured_speed: float | None = None) 
         raise SolverError(f"afms {command} gave a non-finite velocity")
     material = case.material
     gamma = material.loss_factor if command == "beam1d" else None
+    modulus = material.youngs_modulus
+    if command == "bar2d" and modulus is None:  # given as E I: the E the joints use (E I_1 = B at the root)
+        from afms_cli.solvers.bar2d import bar_second_moments, bending_modulus
+
+        modulus = bending_modulus(case, bar_second_moments(case))
     if gamma is None:  # a viscosity: gamma = 2 pi f eta / E at the run's frequency (Eq 5.1)
-        gamma = material.viscosity * 2.0 * math.pi * case.actuation.frequency / material.youngs_modulus
+        gamma = material.viscosity * 2.0 * math.pi * case.actuation.frequency / modulus
     warnings = [(w.bound, w.message) for w in result.warnings]  # including a master curve's extrapolation
     speed = measured_speed if measured_speed is not None else velocity * 1e-6
     swimming, oscillation = swimmer_reynolds(case, speed, y0a_um * 1e-6, case.actuation.frequency)
-    return {"V_um_s": float(velocity), "y0a_um": float(y0a_um), "E_Pa": material.youngs_modulus,
+    return {"V_um_s": float(velocity), "y0a_um": float(y0a_um), "E_Pa": modulus,
             "loss_factor": gamma, "Re_swimming": swimming, "Re_oscillation": oscillation, "warnings": warnings}

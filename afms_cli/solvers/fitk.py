@@ -96,7 +96,7 @@ class VelocityOfK:
         if key in self.runs:
             return self.runs[key][1]
         case = self.case_with(key if isinstance(key, float) else list(key))
-        with bar2d.naming_the_case("fitk", bar2d.describe(case)):
+        with bar2d.naming_the_case("fitk", bar2d.describe(case), case):
             model = bar2d.build_model(case)
             if case.actuation.target_y0a is not None:
                 run, motion, integrations = self._amplitude(model, case, key)
@@ -313,12 +313,17 @@ def bar_alphas(case: Bar2DCase) -> np.ndarray:
                                       fl.length)
 
 
-def regressor(case: Bar2DCase, x: str, scale: float) -> float:
-    """alpha = W_y0 / L, lambda (taper) or beta = mu f / E of a case, divided by scale (Table 4-1)."""
+def regressor(case: Bar2DCase, x: str, scale: float) -> float | None:
+    """alpha = W_y0 / L, lambda (taper) or beta = mu f / E of a case, divided by scale (Table 4-1).
+
+    None for beta when the case gives its bending stiffness E I instead of E (beta has no E then).
+    """
     if x == "alpha":
         value = case.flagellum.width / case.flagellum.length
     elif x == "lambda":
         value = case.flagellum.taper
+    elif case.material.youngs_modulus is None:
+        return None
     else:
         value = case.fluid.viscosity * case.actuation.frequency / case.material.youngs_modulus
     return value / scale

@@ -37,7 +37,7 @@ from afms_cli.cases.steer import ZERO_BEFORE, SteerFile
 from afms_cli.errors import SolverError
 from afms_cli.physics import bar_joint, steering
 from afms_cli.solvers import bar2d
-from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case
+from afms_cli.solvers.base import PointResult, ValidityWarning, naming_the_case, plausibility_warnings
 
 #: An actuator without segments (acoustic_angle: 90 deg, the y axis; the rest 0).
 DEFAULTS = {"acoustic_angle": math.pi / 2}
@@ -283,7 +283,7 @@ def solve(spec: SteerFile, swimmer: Bar2DCase, progress: Callable[[str], None] =
         max_cross_track_um, ...; tables: trajectory, periods, frames, waypoints (navigation).
     """
     case = swimmer_case(spec, swimmer)
-    with naming_the_case("steer", bar2d.describe(case)):
+    with naming_the_case("steer", bar2d.describe(case), case):
         return _solve(spec, case, progress)
 
 
@@ -385,6 +385,7 @@ def _results(spec, case, model, dynamics, actuation, controller, run) -> PointRe
         if isinstance(value, float) and not math.isfinite(value):
             raise SolverError(f"steer produced a non-finite {key}")
     warnings += [w for w in bar2d.validity(case, model, run, bar2d.measure(model, case, run)) if w.bound != "unsettled"]
+    warnings += [ValidityWarning(w.bound, f"steering file: {w.message}") for w in plausibility_warnings(spec)]
     return PointResult(summary=summary, tables=tables, warnings=warnings)
 
 
