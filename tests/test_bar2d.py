@@ -431,6 +431,8 @@ def test_V_ave_converges_in_tolerance_and_the_default_meets_0p1_percent():
 def test_V_ave_converges_in_the_number_of_bars():
     values = {bars: bar2d.solve_point(case_of(UNIFORM_HEADLESS, bars=bars, periods=8, velocity_periods=2)).summary["V_ave_um_s"]
               for bars in (10, 20, 40)}
+    # the N = 10 to 20 change (2.6e-3 relative) stands above the integration's noise at the default rtol
+    # (V_AVE_NOISE x 1e-6 at most), which is all the N = 20 to 40 change (~1e-5) is
     assert abs(values[40] - values[20]) < abs(values[20] - values[10])
     assert abs(values[40] / values[20] - 1) < 0.02
 

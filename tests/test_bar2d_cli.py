@@ -32,7 +32,7 @@ def test_bar2d_json_keys_run_folder_and_cache(tmp_path, app):
     payload = json.loads(result.stdout)
     for key in ("V_ave_um_s", "y0a_um", "F_a_N", "heading_deg", "periods", "nfev"):
         assert isinstance(payload[key], (int, float)), key
-    assert payload["y0a_um"] == pytest.approx(20.0, rel=1e-4)
+    assert payload["y0a_um"] == pytest.approx(20.0, rel=1e-4)  # target_y0a, met to numerics.target_rtol
     assert payload["cached"] is False
     folder = runs / "bar2d" / payload["case_hash"]
     for name in ("trajectory.parquet", "periods.parquet", "centreline.parquet", "bars.parquet", "summary.json",

@@ -17,6 +17,7 @@ from afms_cli.physics.bar_joint_full import (
 )
 
 SEED = 20261214
+EPS = np.finfo(float).eps
 GAUSS_S, GAUSS_W = np.polynomial.legendre.leggauss(
     8
 )  # exact for the quadratic integrands
@@ -180,6 +181,7 @@ def test_resistance_matrices_match_quadrature():
             unit = np.eye(3)[k]
             points, w, density = bar_load(kw, i, bar_velocity_field(unit, kw, i))
             expected = np.array([*(w @ density), w @ cross(points, density)])
+            # 8-point Gauss is exact for these integrands: round-off only (entries O(1), measured 7e-16)
             np.testing.assert_allclose(a[i][:, k], expected, atol=1e-13)
 
 
@@ -193,6 +195,7 @@ def test_axial_push_translates_rigidly(n_bars):
     head, bar = unpack(solve_full(**kw))
     speed = push / (kw["head_drag"] + np.sum(2 * kw["half_length"] * kw["c_par"]))
     expected = speed * np.array([np.cos(theta), np.sin(theta), 0.0])
+    # round-off of the solve (velocities O(1), measured 8e-16)
     np.testing.assert_allclose(head, expected, atol=1e-12)
     np.testing.assert_allclose(bar, np.tile(expected, (n_bars, 1)), atol=1e-12)
 
@@ -221,26 +224,29 @@ def rigid_resistance(kw):
 
 @pytest.mark.parametrize("bent", [False, True])
 def test_stiff_swimmer_moves_as_rigid_body(bent):
+    """As the joints' damping eta grows the flagellum stiffens: the velocities tend to the rigid body's
+    (head drag + RFT quadrature) with a deviation first order in 1/eta, the flagellum's compliance."""
     rng = np.random.default_rng(SEED + 11)
     kw = swimmer(rng, 6, bent=bent)
     theta = kw["bar_angle"][0]
-    # perpendicular push at the head (plus a torque in the bent case), flagellum made rigid
-    kw.update(
-        force_x=-1.3 * np.sin(theta),
-        force_y=1.3 * np.cos(theta),
-        torque=0.4 if bent else 0.0,
-        material_viscosity=1e8,
-    )
-    head, bar = unpack(solve_full(**kw))
-
+    # perpendicular push at the head (plus a torque in the bent case)
+    kw.update(force_x=-1.3 * np.sin(theta), force_y=1.3 * np.cos(theta), torque=0.4 if bent else 0.0)
     motion = np.linalg.solve(
         rigid_resistance(kw), -np.array([kw["force_x"], kw["force_y"], kw["torque"]])
     )
-    np.testing.assert_allclose(head, motion, rtol=1e-6, atol=1e-9)
     rel = np.stack([kw["bar_x"] - kw["head_x"], kw["bar_y"] - kw["head_y"]], axis=1)
     mids = motion[:2] + motion[2] * np.stack([-rel[:, 1], rel[:, 0]], axis=1)
-    np.testing.assert_allclose(bar[:, :2], mids, rtol=1e-6, atol=1e-9)
-    np.testing.assert_allclose(bar[:, 2], motion[2], rtol=1e-6, atol=1e-9)
+    rigid = np.concatenate([motion, np.column_stack([mids, np.full(6, motion[2])]).ravel()])
+    deviation, roundoff = {}, {}
+    for eta in (1e5, 1e6):
+        kw["material_viscosity"] = eta
+        matrix, _ = full_system(**kw)
+        q = solve_full(**kw)
+        deviation[eta] = np.abs(q - rigid).max()
+        roundoff[eta] = matrix.shape[0] * EPS * np.linalg.cond(matrix) * np.abs(q).max()  # worst case
+    # tenfold per decade of eta, up to the second-order part (~ deviation / |v|) and the solve's round-off
+    slack = deviation[1e5] / np.abs(rigid).max() + 2 * roundoff[1e6] / deviation[1e6]
+    assert deviation[1e5] / deviation[1e6] == pytest.approx(10.0, rel=slack)
 
 
 @pytest.mark.parametrize("n_bars", [1, 4, 12])
@@ -251,15 +257,20 @@ def test_uniform_flow_advects_the_swimmer(n_bars):
     kw = swimmer(rng, n_bars)
     kw.update(youngs_modulus=0.0, force_x=0.0, force_y=0.0, torque=0.0)
     head, bar = unpack(solve_full(**kw, bar_flow=np.tile(u, (n_bars, 1)), head_flow=u))
-    np.testing.assert_allclose(head, [*u, 0.0], atol=1e-12)
-    np.testing.assert_allclose(bar, np.tile([*u, 0.0], (n_bars, 1)), atol=1e-12)
+    # exact in exact arithmetic: the solve's round-off, at most n eps cond(A) |v| (cond up to ~2e3 here)
+    matrix, _ = full_system(**kw)
+    roundoff = matrix.shape[0] * EPS * np.linalg.cond(matrix) * np.abs(u).max()
+    np.testing.assert_allclose(head, [*u, 0.0], atol=roundoff)
+    np.testing.assert_allclose(bar, np.tile([*u, 0.0], (n_bars, 1)), atol=roundoff)
 
     # Galilean invariance: with springs and loads, a uniform flow only adds u to every velocity
     kw = swimmer(rng, n_bars)
     still = solve_full(**kw)
     moving = solve_full(**kw, bar_flow=np.tile(u, (n_bars, 1)), head_flow=u)
     shift = np.tile([*u, 0.0], n_bars + 1)
-    np.testing.assert_allclose(moving - still, shift, atol=1e-12)
+    matrix, _ = full_system(**kw)
+    scale = max(np.abs(still).max(), np.abs(moving).max())
+    np.testing.assert_allclose(moving - still, shift, atol=2 * matrix.shape[0] * EPS * np.linalg.cond(matrix) * scale)
 
 
 @pytest.mark.parametrize("headless", [False, True])
@@ -279,6 +290,7 @@ def test_constraints_and_equilibrium_hold(headless):
             [-np.sin(theta[i]), np.cos(theta[i])]
         )
 
+    # residuals of the solved equations (backward errors, ~eps |A| |v| ~ 1e-15; measured <= 4e-15)
     # Eq 4.32: the joints hold together
     for i in range(n_bars - 1):
         np.testing.assert_allclose(
@@ -323,6 +335,6 @@ def test_nonsingular_for_random_bent_swimmers(n_bars, headless):
         kw = swimmer(rng, n_bars, headless=headless)
         matrix, rhs = full_system(**kw)
         assert np.linalg.matrix_rank(matrix) == 3 * n_bars + 3
-        assert np.linalg.cond(matrix) < 1e10
+        assert np.linalg.cond(matrix) < 1e10  # far from singular (measured <= 6.4e3)
         q = solve_full(**kw)
-        np.testing.assert_allclose(matrix @ q, rhs, atol=1e-10)
+        np.testing.assert_allclose(matrix @ q, rhs, atol=1e-10)  # backward error ~eps |A| |v| (measured 1e-14)

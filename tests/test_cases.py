@@ -87,7 +87,7 @@ def test_length_of_sec_3_7_from_the_presets():
     from afms_cli.cases.presets import HEAD_RESPONSE_PRESETS
 
     K_u, K_theta, _, _ = HEAD_RESPONSE_PRESETS["droplet-phi90"]
-    assert K_u / K_theta == pytest.approx(115.4e-6, rel=1e-3)
+    assert K_u / K_theta == pytest.approx(115.4e-6, rel=1e-3)  # 115.4 to its 4 digits (115.43 um)
 
 
 def test_scan_and_series_expand_into_validated_points(initial_case):

@@ -127,7 +127,8 @@ def test_head_json_keys(runner, app, tmp_path):
     for key in ("p_Pa", "y0a_m", "theta0a_rad", "A_acou_m", "y0a_over_A_acou", "points"):
         assert key in payload
     assert payload["p_Pa"] == 60000.0
-    assert payload["y0a_m"] == pytest.approx(0.419e-6 * 60e3 / 1.94e6)
+    # Eq 3.2 in closed form (abs=0: pytest's default abs of 1e-12 is 1e-4 of this 1.3e-8 m)
+    assert payload["y0a_m"] == pytest.approx(0.419e-6 * 60e3 / 1.94e6, rel=1e-12, abs=0)
 
 
 def test_band_json_keys_and_tables(runner, app, tmp_path, initial_case):

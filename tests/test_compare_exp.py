@@ -35,10 +35,11 @@ def setup(tmp_path, rows: str = ROWS, models=None, **extra):
 
 def test_l1_calibration_through_the_two_published_amplitudes():
     line = fit_calibration([100.0, 200.0], [0.11e-3, 0.17e-3])  # Fig 5-12: 0.11 mm at 100 Vpp, 0.17 mm at 200 Vpp
-    assert line.slope == pytest.approx(0.6e-6, rel=1e-12)
-    assert line.intercept == pytest.approx(50e-6, rel=1e-12)
+    # a line through two points: round-off (abs=0: pytest's default abs of 1e-12 would swamp 1e-6 m/V)
+    assert line.slope == pytest.approx(0.6e-6, rel=1e-12, abs=0)
+    assert line.intercept == pytest.approx(50e-6, rel=1e-12, abs=0)
     assert line.slope_std is None and line.points == 2
-    assert float(line.amplitude(250.0)) == pytest.approx(200e-6, rel=1e-12)
+    assert float(line.amplitude(250.0)) == pytest.approx(200e-6, rel=1e-12, abs=0)
     assert float(line.voltage(110e-6)) == pytest.approx(100.0, rel=1e-12)
 
 
@@ -46,11 +47,12 @@ def test_noisy_calibration_recovers_its_line_within_its_standard_errors(rng):
     V = np.linspace(50, 250, 5).repeat(4)
     y = 20e-6 + 0.8e-6 * V + 3e-6 * rng.standard_normal(V.size)
     line = fit_calibration(V, y)
+    # 4 standard errors (seeded noise; measured 0.02 and 0.01 of them)
     assert abs(line.slope - 0.8e-6) < 4 * line.slope_std
     assert abs(line.intercept - 20e-6) < 4 * line.intercept_std
     assert 0.9 < line.r_squared <= 1.0
     origin = fit_calibration(V, 0.8e-6 * V, through_origin=True)
-    assert origin.slope == pytest.approx(0.8e-6, rel=1e-12) and origin.intercept == 0.0
+    assert origin.slope == pytest.approx(0.8e-6, rel=1e-12, abs=0) and origin.intercept == 0.0
 
 
 def test_calibration_refusals():
@@ -79,6 +81,7 @@ def test_beam1d_predictions_are_afms_beam1d_at_the_rows_amplitudes(tmp_path):
         case["actuation"]["head_motion"]["y0a"] = f"{amplitude} um"
         direct = api.beam1d(case, runs_root=tmp_path / "runs").result["v_um_s"]
         row = predictions[predictions["y0a_um"].round(9) == amplitude].iloc[0]
+        # the same beam1d solve of the same 12-digit case: equal up to round-off
         assert row["V_model_um_s"] == pytest.approx(direct, rel=1e-12)
         assert row["rel_deviation"] == pytest.approx(direct / expected_exp - 1.0, rel=1e-12)
     result = run.result
@@ -97,6 +100,7 @@ def test_bar2d_prediction_is_afms_bar2d_at_the_target_amplitude_and_K_overrides(
     case["actuation"]["target_y0a"] = "4 um"
     direct = api.bar2d(case, runs_root=tmp_path / "runs").result
     row = run.table("predictions").iloc[0]
+    # the same bar2d solve of the same case (in-process, jobs=1): the same integration, equal up to round-off
     assert row["V_model_um_s"] == pytest.approx(direct["V_ave_um_s"], rel=1e-9)
     assert row["y0a_model_um"] == pytest.approx(direct["y0a_um"], rel=1e-9)
     assert run.result["models"]["bars"]["K"] == 3.0
@@ -113,7 +117,7 @@ def test_K_from_a_fitk_file_is_the_fits_K(tmp_path):
     model = {"name": "bars", "command": "bar2d", "case": copy.deepcopy(CHEAP), "K": {"fit": "fit.yaml"}}
     run = api.compare_exp(setup(tmp_path, rows, [model]), runs_root=tmp_path / "runs", jobs=1)
     fitted = api.fitk(tmp_path / "fit.yaml", runs_root=tmp_path / "runs").result["fits"][0]["K"]
-    assert run.result["models"]["bars"]["K"] == pytest.approx(fitted, rel=1e-12)
+    assert run.result["models"]["bars"]["K"] == pytest.approx(fitted, rel=1e-12)  # the same fit, read back
     assert run.result["models"]["bars"]["K_source"] == "fit.yaml"
 
 
@@ -138,7 +142,7 @@ def test_reynolds_warning_when_the_swimmer_is_not_slow(tmp_path):
                           runs_root=tmp_path / "runs", jobs=1)
     bounds = {warning["bound"] for warning in run.warnings}
     assert "reynolds_swimming" in bounds
-    assert run.result["max_Re_swimming"] == pytest.approx(1000 * 0.22 * 180e-6 / 1e-3, rel=1e-9)
+    assert run.result["max_Re_swimming"] == pytest.approx(1000 * 0.22 * 180e-6 / 1e-3, rel=1e-9)  # closed form
 
 
 def test_model_curves_cover_the_range(tmp_path):
@@ -203,6 +207,7 @@ def test_materials_fit_through_the_cli_recovers_the_wlf_constants(tmp_path, app,
     result = invoke(app, "compare-exp", tmp_path / "m.yaml", "--json", "--runs", tmp_path / "runs")
     assert result.exit_code == 0, result.output
     payload = json.loads(result.stdout)
+    # 3 standard errors (seeded noise; measured 1.1 of them)
     assert abs(payload["C1"] - 10.0) < 3 * payload["C1_std"]
     assert abs(payload["C2"] - 60.0) < 3 * payload["C2_std"]
     master = yaml.safe_load((tmp_path / "runs" / "compare-exp" / payload["case_hash"] / "master.yaml").read_text())
@@ -211,7 +216,9 @@ def test_materials_fit_through_the_cli_recovers_the_wlf_constants(tmp_path, app,
 
     E_anchor, _, _ = master_curve_at(np.array(master["log10_f_Hz"]), np.array(master["E_Pa"]),
                                      np.array(master["loss_factor"]), 0.1)
-    assert E_anchor == pytest.approx(20e6, rel=1e-9)  # the IET anchor at the sweep's lowest frequency
+    # the IET anchor at the sweep's lowest frequency: exact by construction, up to the round-off of the log-log
+    # interpolation (measured 2e-16)
+    assert E_anchor == pytest.approx(20e6, rel=1e-9)
 
 
 BAD_TABLES = [

@@ -35,6 +35,7 @@ def test_fitk_json_keys_and_cache(tmp_path, app):
     fit = payload["fits"][0]
     for key in ("case", "K", "V_fsi_um_s", "V_model_um_s", "rel_error", "solves"):
         assert key in fit, key
+    # |rel_error| < v_rtol (the default 1e-4) is where a converged fit stops
     assert fit["case"] == "one" and abs(fit["rel_error"]) < 1e-4 and fit["V_fsi_um_s"] == 200.0
     assert fit["drag"] == "crft" and fit["second_moment"] == "out_of_plane"
     assert payload["regression"] == []

@@ -15,10 +15,13 @@ from afms_cli.cases.bar2d import Bar2DCase
 from afms_cli.cases.load import load_case
 from afms_cli.cases.models import Beam1DCase
 from afms_cli.errors import CaseError
+from afms_cli.units import NORMALISED_DIGITS
 from tests.conftest import CONFIGS, SEC39_SWIMMER
 from tests.test_fitk import CHEAP
 
 MASTER = CONFIGS / "materials" / "phrozen.master.yaml"
+#: A derived material value is rounded to the case's 12 significant digits (<= 5e-12 relative): twice that.
+CASE_RTOL = 10.0 ** (1 - NORMALISED_DIGITS)
 
 
 def beam_case(tmp_path, frequency="100 Hz", **material):
@@ -44,13 +47,13 @@ def test_beam1d_gets_E_and_gamma_of_the_curve_at_its_frequency(tmp_path):
         case = load_case(beam_case(tmp_path, f"{frequency} Hz"), Beam1DCase).points[0].case
         E, gamma, outside = master().at(frequency)
         assert not outside
-        assert case.material.youngs_modulus == pytest.approx(E, rel=1e-11)
-        assert case.material.loss_factor == pytest.approx(gamma, rel=1e-11)
+        assert case.material.youngs_modulus == pytest.approx(E, rel=CASE_RTOL)
+        assert case.material.loss_factor == pytest.approx(gamma, rel=CASE_RTOL)
 
 
 def test_at_a_fixed_frequency_ignores_the_actuation(tmp_path):
     case = load_case(beam_case(tmp_path, "4600 Hz", at="100 Hz"), Beam1DCase).points[0].case
-    assert case.material.youngs_modulus == pytest.approx(master().at(100.0)[0], rel=1e-11)
+    assert case.material.youngs_modulus == pytest.approx(master().at(100.0)[0], rel=CASE_RTOL)
 
 
 def test_normalised_case_keeps_the_curve_not_the_derived_values_and_reloads_alike(tmp_path):
@@ -71,7 +74,7 @@ def test_a_scan_over_frequency_rederives_the_material_at_every_point(tmp_path):
     points = load_case(path, Beam1DCase).points
     moduli = [point.case.material.youngs_modulus for point in points]
     assert moduli[1] > moduli[0]
-    assert moduli == pytest.approx([master().at(100.0)[0], master().at(1000.0)[0]], rel=1e-11)
+    assert moduli == pytest.approx([master().at(100.0)[0], master().at(1000.0)[0]], rel=CASE_RTOL)
 
 
 def test_bar2d_gets_the_kelvin_voigt_viscosity_of_eq_5_1(tmp_path):
@@ -79,8 +82,8 @@ def test_bar2d_gets_the_kelvin_voigt_viscosity_of_eq_5_1(tmp_path):
     raw["material"] = {"from": str(MASTER), "at": "actuation"}
     case = load_case(raw, Bar2DCase).points[0].case
     E, gamma, _ = master().at(1000.0)
-    assert case.material.youngs_modulus == pytest.approx(E, rel=1e-11)
-    assert case.material.viscosity == pytest.approx(gamma * E / (2 * math.pi * 1000.0), rel=1e-11)  # Eq 5.1
+    assert case.material.youngs_modulus == pytest.approx(E, rel=CASE_RTOL)
+    assert case.material.viscosity == pytest.approx(gamma * E / (2 * math.pi * 1000.0), rel=CASE_RTOL)  # Eq 5.1
 
 
 def test_the_key_follows_the_curve_content_not_the_file_name(tmp_path):
@@ -123,7 +126,7 @@ def test_a_band_needs_a_fixed_at(tmp_path):
         load_case(raw, Beam1DCase)
     raw["material"]["at"] = "500 Hz"
     case = load_case(raw, Beam1DCase).points[0].case
-    assert case.material.youngs_modulus == pytest.approx(master().at(500.0)[0], rel=1e-11)
+    assert case.material.youngs_modulus == pytest.approx(master().at(500.0)[0], rel=CASE_RTOL)
 
 
 def test_missing_and_wrong_master_files(tmp_path):
@@ -161,6 +164,7 @@ def test_shipped_master_files_are_what_their_fits_write(tmp_path, name):
     shipped = yaml.safe_load((CONFIGS / "materials" / f"{name}.master.yaml").read_text())
     assert written.keys() == shipped.keys()
     for key in ("C1", "C2", "E_Pa", "loss_factor", "log10_f_Hz"):
+        # the same fit of the same file: it stops at LSQ_TOL = 1e-10, far inside this (measured 1e-13)
         np.testing.assert_allclose(written[key], shipped[key], rtol=1e-8)
 
 
@@ -187,9 +191,33 @@ def test_phrozen_master_gives_the_generating_curve_at_the_actuation_frequencies(
         E, gamma, outside = master().at(f)
         x = math.log10(f)
         assert not outside
-        # 130 points of 1 % (E) and 2 % (tan delta) noise: the curve is good to a fraction of one point's noise
-        assert E == pytest.approx(anchor * E_true(f), rel=0.005)
-        assert gamma == pytest.approx(g0 + g1 * math.exp(-0.5 * ((x - x_p) / s) ** 2), rel=0.01)
+        # 3 standard errors of a degree-7 curve through the 130 noisy points (1 % on E, 2 % on tan delta):
+        # 1.0 % for E over its anchor, 0.9 % for gamma (measured 0.36 % and 0.52 %)
+        E_error, gamma_error = curve_standard_errors(f, 0.1)
+        assert E == pytest.approx(anchor * E_true(f), rel=3 * E_error)
+        assert gamma == pytest.approx(g0 + g1 * math.exp(-0.5 * ((x - x_p) / s) ** 2), rel=3 * gamma_error)
+
+
+def curve_standard_errors(frequency_Hz: float, anchor_Hz: float, degree: int = 7) -> tuple[float, float]:
+    """Relative standard errors of E(f) / E(anchor) and of gamma(f) of a least-squares polynomial master curve
+    through the shipped phrozen DMA points at the master file's WLF shifts (numpy.polyfit's covariance, the
+    residuals giving the noise): the statistical error of such a curve, which afms does not report."""
+    from afms_cli.physics.viscoelastic import wlf_log_shift
+
+    curve = yaml.safe_load(MASTER.read_text())
+    T, f, E, tan = np.genfromtxt(CONFIGS / "materials" / "phrozen-synthetic-dma.csv", delimiter=",", comments="#",
+                                 skip_header=2, unpack=True)
+    x = np.log10(f) + wlf_log_shift(T, curve["reference_temperature_C"], curve["C1"], curve["C2"])
+    centre, half_width = (x.max() + x.min()) / 2, (x.max() - x.min()) / 2
+
+    def powers(frequency):
+        return np.vander([(math.log10(frequency) - centre) / half_width], degree + 1)[0]
+
+    errors = []
+    for values, row in ((E, powers(frequency_Hz) - powers(anchor_Hz)), (tan, powers(frequency_Hz))):
+        _, covariance = np.polyfit((x - centre) / half_width, np.log10(values), degree, cov=True)
+        errors.append(math.log(10.0) * math.sqrt(row @ covariance @ row))
+    return errors[0], errors[1]
 
 
 def test_a_copy_with_another_frequency_rederives_the_material(tmp_path):
@@ -198,6 +226,6 @@ def test_a_copy_with_another_frequency_rederives_the_material(tmp_path):
     raw["material"] = {"from": str(MASTER)}
     case = load_case(raw, Bar2DCase).points[0].case
     moved = case.model_copy(update={"actuation": case.actuation.model_copy(update={"frequency": 100.0})})
-    assert moved.material.youngs_modulus == pytest.approx(master().at(100.0)[0], rel=1e-11)
-    assert case.material.youngs_modulus == pytest.approx(master().at(1000.0)[0], rel=1e-11)
+    assert moved.material.youngs_modulus == pytest.approx(master().at(100.0)[0], rel=CASE_RTOL)
+    assert case.material.youngs_modulus == pytest.approx(master().at(1000.0)[0], rel=CASE_RTOL)
 

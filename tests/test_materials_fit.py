@@ -33,7 +33,9 @@ NOISE_E, NOISE_LOSS = 0.01, 0.02
 N_STD = 3.0
 #: A meaningful relative standard error lies between these.
 REL_STD_RANGE = (1e-4, 0.5)
-#: The residual rms must match the noise level (in decades) within this factor.
+#: The residual rms must match the noise level (in decades) within this factor: the rms of n = 65-130
+#: residuals scatters by ~1 / sqrt(2 n) <= 9 % and the fitted parameters take it down by sqrt(1 - p / n)
+#: >= 0.85, so 1.5 is several standard deviations away (measured 0.90-0.99 of the level).
 RMS_FACTOR = 1.5
 #: Convergence study: degrees tried and the accuracy required at the highest.
 STUDY_DEGREES = (3, 5, 7)
@@ -118,6 +120,7 @@ def test_master_curve_is_exact_for_a_power_law_inside_and_outside():
     E_of, loss_of = (lambda x: 10.0 ** (7.0 + 0.3 * x)), (lambda x: 10.0 ** (-1.0 - 0.2 * x))
     x = np.array([-3.0, -0.5, 0.37, 2.5, 3.9, 6.2])
     E, loss, extrapolated = master_curve_at(x_table, E_of(x_table), loss_of(x_table), 10.0 ** x)
+    # log-log interpolation is exact for a power law: round-off of log10 and 10** at |x| <= 7 (measured 4e-15)
     np.testing.assert_allclose(E, E_of(x), rtol=1e-10)
     np.testing.assert_allclose(loss, loss_of(x), rtol=1e-10)
     np.testing.assert_array_equal(extrapolated, [True, False, False, False, False, True])
@@ -153,6 +156,8 @@ def test_fit_recovers_the_thesis_constants_from_noisy_sweeps(material):
         assert level / RMS_FACTOR < fit.residual_rms[quantity] < level * RMS_FACTOR
     assert fit.nfev <= NFEV_BOUND
     assert fit.temperatures_C == tuple(material["temperatures"])
+    # each free shift rests on one 13-point sweep: ~0.01 decades of standard error (1-2 % noise on slopes of
+    # ~0.1 decade per decade), so 0.05 is ~4.5 of them over 5-10 temperatures (measured 0.024)
     np.testing.assert_allclose(fit.free_shifts, fit.wlf_shifts, atol=0.05)  # decades
     np.testing.assert_allclose(fit.log10_shift(np.array(fit.temperatures_C)), fit.wlf_shifts, rtol=EXACT_RTOL)
 

@@ -21,8 +21,13 @@ def test_lorentzian_peaks_and_widths_are_exact_even_on_a_coarse_grid():
     peaks = locate_peaks(response, grid, response(grid), natural=centres)
     assert len(peaks) == 3
     for peak, centre, width in zip(peaks, centres, widths):
+        # located to PEAK_XTOL 1e-10; a neighbour's sloping tail moves a maximum by up to 4e-3 Hz (3.6e-9)
         assert peak.frequency == pytest.approx(centre, rel=1e-7)
-        assert peak.fwhm == pytest.approx(2 * width, rel=5e-3)  # neighbours' tails shift it slightly
+        # the neighbours' tails lift the peak by b (3.3e-3 under the 800 Hz one): its half maximum (1 + b) / 2
+        # lies where 1 / (1 + u^2) = (1 - b) / 2. Left: the half points' xtol, 1e-10 f = 2e-4 Hz (2.5e-7 of the
+        # narrowest width), and the tails' curvature across the peak (< 1e-7)
+        background = response(centre) - 1.0
+        assert peak.fwhm == pytest.approx(2 * width * np.sqrt((1 + background) / (1 - background)), rel=1e-6)
         assert peak.mode is not None
 
 
@@ -35,7 +40,7 @@ def test_band_peaks_do_not_depend_on_the_grid(initial_case):
         results.append(beam1d.solve_point(validated(raw)).summary["peaks"])
     coarse, fine = results
     assert [p["mode"] for p in coarse] == [p["mode"] for p in fine] == [5, 6, 7]
-    for a, b in zip(coarse, fine):
+    for a, b in zip(coarse, fine):  # each grid's peaks are refined to PEAK_XTOL / HALF_XTOL 1e-10 (measured equal)
         assert a["f_Hz"] == pytest.approx(b["f_Hz"], rel=1e-8)
         assert a["v_um_s"] == pytest.approx(b["v_um_s"], rel=1e-8)
         assert a["fwhm_Hz"] == pytest.approx(b["fwhm_Hz"], rel=1e-6)

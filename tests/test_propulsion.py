@@ -26,7 +26,10 @@ def test_thrust_kernel_equals_time_average_also_for_large_slopes(rng):
 def test_thrust_kernel_reduces_to_bilinear_average_for_small_slopes(rng):
     P = rng.normal(size=8) + 1j * rng.normal(size=8)
     Q = 1e-6 * (rng.normal(size=8) + 1j * rng.normal(size=8))
-    np.testing.assert_allclose(propulsion.mean_thrust_kernel(P, Q), 0.5 * np.real(P * np.conj(Q)), rtol=1e-11)
+    # with the next term of 1 / (1 + xi_X^2): <xi_t xi_X^3> = (3/4) |Q|^2 <xi_t xi_X> for harmonics (7e-12
+    # here); what is left is O(|Q|^4) ~ 1e-22 and round-off (measured 7e-16)
+    bilinear = 0.5 * np.real(P * np.conj(Q))
+    np.testing.assert_allclose(propulsion.mean_thrust_kernel(P, Q), bilinear * (1 - 0.75 * np.abs(Q) ** 2), rtol=1e-13)
 
 
 def test_fourth_order_average_equals_time_average(rng):
@@ -55,8 +58,10 @@ def test_drag_coefficients_of_eq_3_20_3_21():
     c_par, c_perp = drag.rft_drag_coefficients(mu, L, d)
     log = np.log(2 * L / d)
     corr = (1 - np.pi**2 / 12) / log
-    assert c_perp == pytest.approx(4 * np.pi * mu / (log - 0.5 + np.log(2) - corr), rel=1e-15)
-    assert c_par == pytest.approx(2 * np.pi * mu / (log - 1.5 + np.log(2) - corr), rel=1e-15)
+    # the same closed form evaluated alike (measured equal); abs=0, since pytest's default abs of 1e-12 is
+    # 1e-11 of c_perp
+    assert c_perp == pytest.approx(4 * np.pi * mu / (log - 0.5 + np.log(2) - corr), rel=1e-14, abs=0)
+    assert c_par == pytest.approx(2 * np.pi * mu / (log - 1.5 + np.log(2) - corr), rel=1e-14, abs=0)
     assert 1.3 < c_perp / c_par < 2.0  # slender-body anisotropy, tends to 2 as L/d grows
 
 
@@ -68,12 +73,14 @@ def test_efficiency_is_zero_without_motion_and_positive_otherwise():
 def test_intensity_range_of_sec_3_2_gives_60_to_300_kPa():
     """Sec 3.2: 0.125-3 W/cm^2 in water-like tissue (rho0 c0 = 1.5e6) gives 60-300 kPa (Eq 3.1)."""
     p = acoustics.pressure_from_intensity(np.array([0.125e4, 3e4]), 1000.0, 1500.0)
-    np.testing.assert_allclose(p, [61237.2, 300000.0], rtol=1e-6)
+    np.testing.assert_allclose(p, np.sqrt(2 * np.array([0.125e4, 3e4]) * 1000.0 * 1500.0), rtol=1e-14)  # Eq 3.1
+    assert p / 1e3 == pytest.approx([60.0, 300.0], rel=0.025)  # the thesis's 60 is 61.24 rounded
 
 
 def test_head_and_particle_amplitudes_of_eq_3_2_3_3():
+    # closed forms (abs=0: pytest's default abs of 1e-12 is 1e-4 of y0a and a third of A)
     y0a, theta0a = acoustics.head_amplitudes(0.419e-6, 0.00363, 60e3, 1.94e6)
-    assert y0a == pytest.approx(0.419e-6 * 60e3 / 1.94e6)
-    assert theta0a == pytest.approx(0.00363 * 60e3 / 1.94e6)
+    assert y0a == pytest.approx(0.419e-6 * 60e3 / 1.94e6, rel=1e-12, abs=0)
+    assert theta0a == pytest.approx(0.00363 * 60e3 / 1.94e6, rel=1e-12, abs=0)
     A = acoustics.particle_displacement_amplitude(60e3, 1.94e6, 1000.0, 1500.0)
-    assert A == pytest.approx(60e3 / (2 * np.pi * 1.94e6 * 1.5e6))
+    assert A == pytest.approx(60e3 / (2 * np.pi * 1.94e6 * 1.5e6), rel=1e-12, abs=0)

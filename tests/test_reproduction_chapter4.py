@@ -21,7 +21,7 @@ def test_fig_4_2_uniform_headless_at_K_3p2(runs_root):
     thesis_convention = points["I = W_y W_z^3/12 (thesis K)"]
     assert thesis_convention["V_ave_um_s"] == pytest.approx(380.1, rel=2e-3)  # FSI 383.4 um/s
     assert thesis_convention["F_a_N"] == pytest.approx(3.552e-6, rel=2e-3)
-    assert thesis_convention["y0a_um"] == pytest.approx(20.0, rel=1e-4)
+    assert thesis_convention["y0a_um"] == pytest.approx(20.0, rel=1e-4)  # target_y0a, met to target_rtol
     assert points["I = W_z W_y^3/12 (in-plane bending)"]["V_ave_um_s"] == pytest.approx(3575, rel=2e-3)
 
 
@@ -47,13 +47,15 @@ def test_sec_4_2_fitted_Ks(runs_root):
     assert fits["uniform-headless"]["K"] == pytest.approx(3.2171, rel=1e-3)
     assert fits["sperm-like"]["K"] == pytest.approx(5.1405, rel=1e-3)
     for fit in fits.values():
-        assert abs(fit["rel_error"]) < 1e-4 and fit["solves"] <= 8  # cost guard of the K search
+        # the file's v_rtol (1e-4), met by a converged fit; and a cost guard of the K search
+        assert abs(fit["rel_error"]) < 1e-4 and fit["solves"] <= 8
         assert fit["second_moment"] == "out_of_plane" and fit["drag"] == "crft"
 
 
 def test_fig_4_12_direct_K_and_RFT_errors(runs_root):
     """Note J: direct-K -12.0 % (thesis: around 12 %), RFT -93.8 % (thesis: over 90 %) at lambda = 0.9."""
     fit = api.fitk(CONFIGS / "fsi" / "fig4-12.yaml", runs_root=runs_root).result["fits"][0]
+    # pinned to 3 decimals (<= 5e-4; -0.1205 here) plus the fitted K's share (v_rtol 1e-4)
     assert fit["direct_K"]["rel_error"] == pytest.approx(-0.120, abs=2e-3)
     assert fit["rft"]["rel_error"] == pytest.approx(-0.938, abs=2e-3)
     assert fit["K"] == pytest.approx(5.1405, rel=1e-3)
@@ -72,6 +74,8 @@ def test_fig_4_20_acoustic_manoeuvre(runs_root):
     """Note K: about 5 deg after the first turn, close to 60 deg after 100 periods, then a line at ~60 deg."""
     periods = api.steer(CONFIGS / "fig4-20.yaml", runs_root=runs_root).table("periods")
     body = np.degrees(np.unwrap(np.radians(periods["body_angle_deg"].to_numpy())))
+    # the file's rtol 1e-5 holds these angles to ~0.01 deg of rtol 1e-6 at periods 10 and 110, less later
+    # (BENCHMARKS.md): 0.05 and 0.1 deg are that accuracy (measured 2e-4 to 0.022 deg on OpenBLAS's kernels)
     assert body[9] == pytest.approx(4.33, abs=0.05)
     assert body[109] == pytest.approx(55.58, abs=0.05)
     assert periods["heading_deg"].to_numpy()[120:150].mean() == pytest.approx(61.45, abs=0.1)

@@ -27,8 +27,9 @@ def steer(tmp_path, **spec):
 
 
 def test_magnetic_torque_is_m_cross_b():
-    assert steering.magnetic_torque(2e-9, 0.0, 0.01, math.pi / 2) == pytest.approx(2e-11)
-    assert steering.magnetic_torque(2e-9, math.pi / 2, 0.01, 0.0) == pytest.approx(-2e-11)
+    # closed forms (abs=0: pytest's default abs of 1e-12 is 5 % of 2e-11 N m)
+    assert steering.magnetic_torque(2e-9, 0.0, 0.01, math.pi / 2) == pytest.approx(2e-11, rel=1e-12, abs=0)
+    assert steering.magnetic_torque(2e-9, math.pi / 2, 0.01, 0.0) == pytest.approx(-2e-11, rel=1e-12, abs=0)
     assert steering.magnetic_torque(2e-9, 1.0, 0.01, 1.0) == 0.0
 
 
@@ -48,7 +49,7 @@ def test_a_constant_field_turns_the_magnet_onto_it(tmp_path):
                           {"actuator": "field_strength", "periods": [0, 200], "value": "10 mT"}])
     trajectory = run.table("trajectory")
     torque = trajectory["magnetic_torque_Nm"].to_numpy()
-    assert torque[0] == pytest.approx(2e-11, rel=1e-9)  # m b sin 90 deg at the start
+    assert torque[0] == pytest.approx(2e-11, rel=1e-9, abs=0)  # m b sin 90 deg at the start
     body = np.unwrap(np.radians(trajectory["body_angle_deg"]))  # tip -> head = bar 1 + 180 deg
     assert np.all(np.diff(body) >= -1e-6)  # anticlockwise throughout (to the integration's noise near alignment)
     assert math.degrees(body[-1]) == pytest.approx(180 + 90, abs=2.0)  # bar 1 (the magnet) now along b
@@ -64,7 +65,8 @@ def test_an_unchanging_schedule_swims_straight_and_matches_bar2d(tmp_path):
     plain["actuation"] = {"frequency": "1000 Hz", "force_y": {"amplitude": "4 uN", "phase": "0 deg"}}
     plain["numerics"] = {**plain["numerics"], "periods": 12}
     reference = api.bar2d(plain, runs_root=tmp_path).table("trajectory")
-    # the same integration up to the step choices (cos 90 deg is 6e-17, not 0): agreement to rtol 1e-5
+    # the same integration up to the step choices (cos 90 deg is 6e-17, not 0): two runs at rtol 1e-5, each
+    # good to ~10 rtol y0a ~ 2e-3 um (measured 1e-3 to 2.4e-3 um apart on OpenBLAS's kernels)
     np.testing.assert_allclose(run.table("trajectory")["x_um"], reference["x_um"], rtol=1e-4, atol=1e-2)
     np.testing.assert_allclose(run.table("trajectory")["y_um"], reference["y_um"], rtol=1e-4, atol=1e-2)
 
@@ -76,8 +78,10 @@ def test_the_controller_reaches_a_waypoint(tmp_path, target):
     run = steer(tmp_path, periods=200, magnet={"moment": "2e-9 A*m^2"}, navigation=navigation)
     assert run.result["waypoints_reached"] == 1 and run.result["arrived"]
     end = run.table("trajectory")[["x_um", "y_um"]].to_numpy()
+    # by construction: arrival is the head within arrival_radius at a period's end, a trajectory sample
+    # (39.94 um here; the next periods would only bring it closer)
     assert np.hypot(*(end - np.array(target) * 1e6).T).min() < 40.0
-    if target[0] < 0:  # straight ahead: no detour
+    if target[0] < 0:  # straight ahead: no detour (the head's own ~19 um lateral oscillation is in it: 21 um)
         assert run.result["max_cross_track_um"] < 30.0
 
 
@@ -146,6 +150,9 @@ def test_controller_acts_once_per_period_whatever_the_schedule_corners(tmp_path)
     plain = steer(tmp_path, periods=60, magnet={"moment": "2e-9 A*m^2"}, navigation=navigation)
     corners = [{"actuator": "torque", "periods": [k + 0.5, k + 1.5], "value": "0 N*m"} for k in range(0, 58)]
     split = steer(tmp_path, periods=60, magnet={"moment": "2e-9 A*m^2"}, navigation=navigation, schedule=corners)
+    # the corners restart the integrator: after 60 periods the paths differ by ~rtol (1e-5) x the distance
+    # travelled x the global growth (measured 3-5e-3 um over ~270 um on OpenBLAS's kernels); 0.05 um is ~20
+    # rtol x 270 um
     assert split.result["final_x_um"] == pytest.approx(plain.result["final_x_um"], abs=0.05)
     assert split.result["final_y_um"] == pytest.approx(plain.result["final_y_um"], abs=0.05)
 

@@ -61,6 +61,8 @@ def test_block_route_equals_point_route(tmp_path):
     a, b = table_of(block), table_of(point)
     assert len(a) == len(b) == 24
     assert a["point"].tolist() == list(range(24))
+    # the same modal systems solved in batches and one by one (other BLAS/LAPACK orderings): round-off times
+    # their conditioning (measured 9e-14)
     np.testing.assert_allclose(a["V_cs"], b["V_cs"], rtol=1e-10, atol=1e-22)
     np.testing.assert_allclose(a["max_slope_rad"], b["max_slope_rad"], rtol=1e-10)
     # C order: the last axis (gamma) varies fastest
@@ -80,7 +82,7 @@ def test_block_route_converges_to_the_exact_solution(tmp_path):
     exact_sweep["base"]["numerics"] = {"method": "exact"}
     exact = api.sweep(exact_sweep, runs_root=tmp_path, jobs=1)
     route = modal.result["route"]
-    assert route["modes_converged"] and route["modal_rel_change"] <= 1e-6
+    assert route["modes_converged"] and route["modal_rel_change"] <= 1e-6  # the planner's own criterion (rtol)
     assert route["modes"] <= 120  # cost guard: the planner stops at its cap
     V_modal, V_exact = table_of(modal)["V_cs"].to_numpy(), table_of(exact)["V_cs"].to_numpy()
     slope = table_of(exact)["max_slope_rad"].to_numpy()
@@ -100,6 +102,7 @@ def test_massless_row_is_the_hyper_diffusion_solution(tmp_path):
     X, w = cantilever.gauss_legendre_unit(600)
     xi, dxi = uniform.exact_profile(Sp**4, 0.0, 0.0, 1e-4, -1e-4 + 0j, X)
     V_exact = propulsion.motility(propulsion.mean_thrust_kernel(2j * np.pi * xi, dxi), w)
+    # the 60-mode truncation error: 1.6e-6 at S_p = 20 (n^-5.5 convergence, test_uniform), the same on any machine
     np.testing.assert_allclose(V_block, V_exact, rtol=1e-5)
 
 
@@ -314,7 +317,7 @@ def test_dimensional_axes_use_their_units(tmp_path):
     np.testing.assert_allclose(table["flagellum.length"], [240e-6, 250e-6, 260e-6])
     assert run.result["axes"][0]["unit"] == "m"
     single = api.beam1d(base, runs_root=tmp_path)  # the middle point is the base case itself
-    assert table["v_um_s"][1] == pytest.approx(single.result["v_um_s"], rel=1e-12)
+    assert table["v_um_s"][1] == pytest.approx(single.result["v_um_s"], rel=1e-12)  # the same solve
 
 
 # ---------------------------------------------------------------------------------- CLI and JSON
@@ -371,7 +374,7 @@ def test_optimisation_is_seeded_and_reports_its_history(tmp_path):
     assert np.all(np.diff(history["best"]) >= 0)  # the best so far never gets worse
     assert (first.run_dir / "optimum.yaml").is_file()
     rerun = api.beam1d(str(first.run_dir / "optimum.yaml"), runs_root=tmp_path / "c")
-    assert rerun.result["V_cs"] == pytest.approx(optimum["value"], rel=1e-12)
+    assert rerun.result["V_cs"] == pytest.approx(optimum["value"], rel=1e-12)  # the same 12-digit case, solved again
 
 
 def test_interrupted_optimisation_resumes_to_the_same_optimum(tmp_path, monkeypatch):
@@ -433,7 +436,7 @@ def test_a_head_case_sweeps_through_its_point_route(tmp_path):
     run = api.sweep(sweep, runs_root=tmp_path, jobs=1)
     table = table_of(run)
     assert run.result["route"]["route"].startswith("head solve_point")
-    np.testing.assert_allclose(table["y0a_m"], 0.419e-6 * table["actuation.pressure"] / 1e6, rtol=1e-9)  # Eq 3.2
+    np.testing.assert_allclose(table["y0a_m"], 0.419e-6 * table["actuation.pressure"] / 1e6, rtol=1e-9)  # Eq 3.2, closed form
 
 
 # ------------------------------------------------------------------------------------ reductions
@@ -472,6 +475,7 @@ def test_power_law_fit_recovers_the_exponent():
     rows = [{"g": g, "n": n, "s": s, "v": (1 + 0.1 * n) * 0.02 / g * np.exp(-s)} for g in gamma
             for n in (1, 2, 3) for s in (0.0, 0.5)]
     result = maximum(pd.DataFrame(rows), "g", "v", "n", "power_law")
+    # exact power laws: the least-squares fit on their logs is exact up to round-off (measured 4e-16)
     assert result["fit"]["slope"] == pytest.approx(-1.0, abs=1e-12)
     assert result["spread"][0]["spread"] == pytest.approx(0.2 / 1.2, rel=1e-12)
 

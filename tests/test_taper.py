@@ -14,7 +14,7 @@ def test_cauchy_euler_roots_solve_eq_a5(rng):
     c = rng.normal(size=5) + 1j * rng.normal(size=5) * 100
     roots = cauchy_euler.characteristic_roots(c)
     residual = roots**4 + 2 * roots**3 - roots**2 - 2 * roots + c[:, None]
-    assert np.max(np.abs(residual)) < 1e-9 * np.max(np.abs(c))
+    assert np.max(np.abs(residual)) < 1e-9 * np.max(np.abs(c))  # round-off of the quartic's roots (measured 5e-16)
 
 
 @pytest.mark.parametrize("lam, gamma", [(0.3, 0.0), (0.9, 0.0), (0.99, 0.05)])
@@ -28,6 +28,7 @@ def test_cauchy_euler_solution_meets_equation_and_boundary_conditions(lam, gamma
         return np.sum(G * falling * (h / h_ref) ** r / h**order)
 
     h_tip = 1 - lam
+    # round-off of the power basis (measured <= 6e-15; the tip conditions carry h_tip^-r's growth)
     assert derivative(1.0, 0) == pytest.approx(xi0a, rel=1e-12)
     assert derivative(1.0, 1) == pytest.approx(-theta / lam, rel=1e-12)
     scale = max(abs(derivative(h_tip, 0)), xi0a)
@@ -73,7 +74,7 @@ def test_galerkin_of_a_uniform_flagellum_is_the_diagonal_closed_form(initial_cas
     f = np.array([1.0e6, 1.94e6, 2.5e6])
     diagonal = beam1d.response(problem, "modal", basis, f)["velocity"]
     general = beam1d.response(tapered_view, "modal", full_basis, f)["velocity"]
-    np.testing.assert_allclose(general, diagonal, rtol=1e-9)
+    np.testing.assert_allclose(general, diagonal, rtol=1e-9)  # one system, two assemblies: round-off (measured 2e-14)
 
 
 def _shooting_natural_frequencies(H, J, guesses):
@@ -115,7 +116,12 @@ def test_tapered_natural_frequencies_reduce_to_eq_3_49(initial_case):
     basis = beam1d.ModalBasis.build(problem, 30, full_system=True)
     from_eigen = problem.f_ref * galerkin.natural_frequency_ratios(basis.integrals)
     eq_3_49 = beam1d.natural_frequencies(problem, basis)
-    np.testing.assert_allclose(from_eigen[:20], eq_3_49[:20], rtol=1e-10)
+    # a backward-stable symmetric eigensolver errs by ~n eps lambda_max in each eigenvalue, so f_n = sqrt(lambda_n)
+    # is good to n eps lambda_max / (2 lambda_n): 2e-8 for f_1, below 1e-12 from mode 12 on (measured 3-7e-12
+    # for f_2 across OpenBLAS's kernels, 0.3-0.9 of eps lambda_max / (2 lambda_n))
+    lam = from_eigen**2
+    bound = lam.size * np.finfo(float).eps * lam.max() / (2 * lam[:20])
+    assert np.all(np.abs(from_eigen[:20] / eq_3_49[:20] - 1) < bound)
 
 
 def test_solver_routes_agree_for_massless_linear_taper(sec39_case):
@@ -125,7 +131,8 @@ def test_solver_routes_agree_for_massless_linear_taper(sec39_case):
     raw["drag"] = {"profile": "averaged"}
     modal = beam1d.solve_point(validated({**raw, "numerics": {"modes": 100}})).summary["v_um_s"]
     closed = beam1d.solve_point(validated({**raw, "numerics": {"method": "cauchy_euler"}})).summary["v_um_s"]
-    assert modal == pytest.approx(closed, rel=2e-7)  # measured 6e-8 with 100 modes (1.3e-6 with 60)
+    # the 100-mode truncation error, 6e-8: what 1.3e-6 at 60 modes gives at the n^-6 convergence of these modes
+    assert modal == pytest.approx(closed, rel=2e-7)
 
 
 def test_modal_convergence_in_modes_for_a_taper(sec39_case):

@@ -36,20 +36,25 @@ def test_complex_form_equals_eq_3_44_to_3_46_as_printed():
         t = np.linspace(0, 1, 7)[:, None]
         printed = Q1 * np.sin(2 * np.pi * t - psi) - Q2 * np.cos(2 * np.pi * t - psi)
         ours = np.imag(a * np.exp(2j * np.pi * t))
-        np.testing.assert_allclose(ours, printed, atol=1e-12 * np.abs(printed).max())
+        np.testing.assert_allclose(ours, printed, atol=1e-12 * np.abs(printed).max())  # round-off (measured 1e-18)
 
 
 @pytest.mark.parametrize("Sp, wns, gamma", CASES)
 def test_modal_converges_to_exact_solution(Sp, wns, gamma):
     xi0a, theta_hat = 1e-4, 1e-4 * np.exp(1j * np.pi)
-    errors = []
-    for n in (10, 20, 40, 60):
+    errors, modes = [], (10, 20, 40, 60)
+    for n in modes:
         r, X, w, Phi, dPhi = _basis(n)
         a = uniform.modal_coefficients(Sp**4, wns**2, gamma, xi0a, theta_hat, r, Phi @ w, Phi @ (w * X))
         modal = _motility(*uniform.modal_profile(a[None], np.array([xi0a]), np.array([theta_hat]), X, Phi, dPhi), w)
         exact = _motility(*uniform.exact_profile(np.array([Sp**4]), wns**2, gamma, xi0a, theta_hat, X), w)
         errors.append(abs(modal - exact) / abs(exact))
-    assert errors[-1] < 1e-5
+    # the truncation error falls as n^-5 to n^-6 once asymptotic (measured 4.9-6.1 from 40 to 80 modes): at
+    # least third order from 20 modes on, down to a round-off floor far below 1e-10; at 60 modes it is inside
+    # the modal route's 1e-4 target (7.9e-6 at worst, the resonant S_p = 9, omega_ns = 1798)
+    for (n0, e0), (n1, e1) in zip(zip(modes[1:], errors[1:]), zip(modes[2:], errors[2:])):
+        assert e1 < max(e0 * (n0 / n1) ** 3, 1e-10), (n1, errors)
+    assert errors[-1] < 1e-4
     assert errors[-1] <= errors[0]
 
 
@@ -62,6 +67,8 @@ def test_exact_series_and_exponential_forms_agree_at_their_boundary():
         k4 = np.array([k**4 * np.exp(-0.3j)])
         a = _exact_series(k4, np.array([1e-4 + 0j]), np.array([-1e-4 + 0j]), X)
         b = _exact_exponential(k4, np.array([1e-4 + 0j]), np.array([-1e-4 + 0j]), X)
+        # two closed forms of one function: round-off, growing with the cancellation of the series near |k| = 2
+        # (measured 3e-14 relative)
         np.testing.assert_allclose(a[0], b[0], rtol=1e-9, atol=1e-16)
         np.testing.assert_allclose(a[1], b[1], rtol=1e-9, atol=1e-16)
 
@@ -81,16 +88,17 @@ def test_exact_profile_satisfies_boundary_conditions_and_equation(Sp, wns, gamma
     """xi(0) = xi0a, xi'(0) = theta_hat, zero moment and shear at X = 1, and (1 + i gamma) xi'''' = k^4 xi."""
     X = np.linspace(0, 1, 4001)
     xi, dxi = (a[0] for a in uniform.exact_profile(np.array([Sp**4]), wns**2, gamma, 1e-4, 2e-4j, X))
-    assert xi[0] == pytest.approx(1e-4, rel=1e-10)
-    assert dxi[0] == pytest.approx(2e-4j, rel=1e-10)
+    # round-off of the closed form (abs=0: pytest's default abs of 1e-12 is 1e-8 of these)
+    assert xi[0] == pytest.approx(1e-4, rel=1e-10, abs=0)
+    assert dxi[0] == pytest.approx(2e-4j, rel=1e-10, abs=0)
     k4 = (wns**2 - 1j * Sp**4) / (1 + 1j * gamma)
     k = abs(k4) ** 0.25
     second, third = _tip_derivatives(dxi, X)
     scale = np.abs(xi).max()
     assert abs(second) < 1e-6 * max(k, 1) ** 2 * scale
     assert abs(third) < 1e-5 * max(k, 1) ** 3 * scale
-    # ODE residual by fourth differences on a grid with k h = 0.05 or finer (truncation ~ (k h)^2 / 6,
-    # round-off ~ 16 eps / (k h)^4: both far below the bound)
+    # ODE residual by fourth differences on a grid with k h = 0.05 or finer: truncation ~ (k h)^2 / 6 <= 4.2e-4
+    # (measured 3.8e-4), round-off ~ 16 eps / (k h)^4 ~ 6e-10
     Xc = np.linspace(0, 1, max(101, int(20 * k) + 1))
     xc = uniform.exact_profile(np.array([Sp**4]), wns**2, gamma, 1e-4, 2e-4j, Xc)[0][0]
     h = Xc[1] - Xc[0]
@@ -122,4 +130,4 @@ def test_massless_motility_rises_and_saturates():
     v = [_motility(*uniform.exact_profile(np.array([Sp**4]), 0.0, 0.0, 1e-4, -1e-4, X), w) * 1e6
          for Sp in (2.0, 5.0, 10.0, 20.0)]
     assert np.all(np.diff(v) > 0)
-    assert v[-1] == pytest.approx(0.01453, rel=1e-3)
+    assert v[-1] == pytest.approx(0.01453, rel=1e-3)  # the pin's 4 digits (<= 3.4e-4; 0.014531 here)
