@@ -78,6 +78,50 @@ def never_solve(monkeypatch, *targets: str) -> None:
         monkeypatch.setattr(importlib.import_module(module), name or "solve_point", fail)
 
 
+# --------------------------------------------------------------- the README's table: case-file refusals
+
+
+def _beam(**sections) -> dict:
+    raw = copy.deepcopy(BEAM)
+    raw.update(copy.deepcopy(sections))
+    return raw
+
+
+#: Kinds of the README's bad-input table checked here (others have their own test files): file text -> message.
+CASE_FILE_REFUSALS = {
+    "not YAML": ("fluid: {viscosity: 1 Pa*s\n", "not valid YAML: line"),
+    "not a mapping": ("- 1\n- 2\n", "a case file must be a mapping of sections"),
+    "misspelt required key": (_beam(flagellum={"lenght": "250 um", "diameter_ratio": 0.1}),
+                              "flagellum.lenght: unknown key; did you mean 'length' (required, missing)?"),
+    "missing section": ({key: value for key, value in BEAM.items() if key != "fluid"}, "missing section(s): fluid"),
+    "bare angle": (_beam(actuation={"frequency": "1 MHz", "head_motion": {"y0a": "1 um", "phi_h": 180}}),
+                   "actuation.head_motion.phi_h: give the unit of this phase angle"),
+    "not finite": (_beam(flagellum={"length": ".nan", "diameter_ratio": 0.1}),
+                   "flagellum.length: must be a finite length, got"),
+    "wrong dimension": (_beam(fluid={"viscosity": "3 MHz"}), "fluid.viscosity: expected a viscosity"),
+    "two forms of one thing": (_beam(flagellum={"length": "250 um", "diameter": "25 um", "diameter_ratio": 0.1}),
+                               "give exactly one of 'diameter' and 'diameter_ratio'"),
+    "groups beside dimensions": (_beam(groups={"Sp": 1, "omega_ns": 0, "xi0a": 0.1, "theta0a": 0}),
+                                 "'groups' describes the swimmer by itself"),
+    "too many points": (_beam(scan={"parameter": "flagellum.length", "values": {"start": "200 um", "stop": "300 um",
+                                                                               "num": 1000}},
+                              series=[{"label": str(i), "set": {}} for i in range(101)]),
+                        "scan x series expands to more than 100000 points; use afms sweep"),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(CASE_FILE_REFUSALS))
+def test_case_file_refusals_of_the_readme_table(tmp_path, app, kind):
+    raw, expected = CASE_FILE_REFUSALS[kind]
+    text = raw if isinstance(raw, str) else yaml.safe_dump(raw, sort_keys=False).replace("'.nan'", ".nan")
+    refused(invoke(app, "beam1d", write(tmp_path, text), "--runs", tmp_path / "runs"), expected, tmp_path / "runs")
+
+
+def test_a_missing_case_file_is_named(tmp_path, app):
+    refused(invoke(app, "bar2d", tmp_path / "nope.yaml", "--runs", tmp_path / "runs"),
+            "cannot read the case file (No such file or directory)", tmp_path / "runs")
+
+
 # ------------------------------------------------------------------------- 2.1 alias bombs, huge files
 
 
