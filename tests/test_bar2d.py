@@ -443,9 +443,10 @@ def test_target_amplitude_is_met_and_F_a_reported():
         velocity_periods=2))
     assert result.summary["y0a_um"] == pytest.approx(20.0, rel=1e-4)  # numerics.target_rtol, met by the solve
     assert 2e-6 < result.summary["F_a_N"] < 5e-6
-    # cost guard: two starting solves and three secant steps from 2.7 uN (the same count on every BLAS tried;
-    # y0a's integration noise, ~10 rtol = 1e-5, is below the target's 1e-4)
-    assert result.summary["amplitude_solves"] <= 5
+    # cost guard: two starting solves and two or three secant steps from 2.7 uN (5, or 4 with OpenBLAS's
+    # Nehalem kernels); one more when y0a's integration noise (~10 rtol = 1e-5) puts a step on the edge of
+    # the target's 1e-4
+    assert result.summary["amplitude_solves"] <= 6
 
 
 def test_a_torque_schedule_turns_a_rigid_swimmer_only_while_it_acts():

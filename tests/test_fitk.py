@@ -145,7 +145,7 @@ def fit_file(tmp_path: Path, rows: list[str], base: dict, **fit) -> Path:
 
 
 def test_round_trip_recovers_K_from_both_csv_forms(tmp_path):
-    """v_rtol is the default 1e-4, which the integration can reach: V_CRFT(K) jitters by up to ~3e-5 at rtol
+    """v_rtol is the default 1e-4, which the integration can reach: V_CRFT(K) jitters by up to ~4e-5 at rtol
     1e-6 (test_V_of_K_is_smooth_to_the_integrators_noise), so a fit to 1e-5 stalls on that noise (README)."""
     truth = synthetic_fsi(tmp_path, CHEAP)
     V = truth.result["V_ave_um_s"]
@@ -155,7 +155,7 @@ def test_round_trip_recovers_K_from_both_csv_forms(tmp_path):
     fits = {fit["case"]: fit for fit in run.result["fits"]}
     for label in ("table-form", "series-form"):
         # the fit stops once |V_CRFT / V_FSI - 1| < v_rtol; the smooth V(K) can be off by that plus twice the
-        # jitter (the target is itself one sample of it): |dK| <= (1e-4 + 6e-5) / (dlnV/dK = 0.22) = 7e-4,
+        # jitter (the target is itself one sample of it): |dK| <= (1e-4 + 8e-5) / (dlnV/dK = 0.22) = 8e-4,
         # 3e-4 of K_TRUE
         assert fits[label]["converged"], label
         assert abs(fits[label]["rel_error"]) < v_rtol, label
@@ -212,7 +212,8 @@ def test_V_of_K_is_smooth_to_the_integrators_noise():
     V = np.array([curve(k) for k in K])
     slope = np.polyfit(K, V, 1)
     jitter = np.abs(V - np.polyval(slope, K)).max() / V.mean()
-    # the premise of the default v_rtol (1e-4): measured 1-2e-5 here, 3e-5 over K = 2.5 +- 0.05 (~30 rtol)
+    # the premise of the default v_rtol (1e-4): measured 1-4e-5 on OpenBLAS's kernels, 3e-5 over K = 2.5 +- 0.05
+    # (~30 rtol)
     assert jitter < 1e-4
     assert slope[0] > 0  # V rises with K here (c_perp grows faster than c_par, Eq 4.12/4.20)
 

@@ -74,7 +74,7 @@ def test_intensity_range_of_sec_3_2_gives_60_to_300_kPa():
     """Sec 3.2: 0.125-3 W/cm^2 in water-like tissue (rho0 c0 = 1.5e6) gives 60-300 kPa (Eq 3.1)."""
     p = acoustics.pressure_from_intensity(np.array([0.125e4, 3e4]), 1000.0, 1500.0)
     np.testing.assert_allclose(p, np.sqrt(2 * np.array([0.125e4, 3e4]) * 1000.0 * 1500.0), rtol=1e-14)  # Eq 3.1
-    assert p / 1e3 == pytest.approx([60.0, 300.0], rel=0.025)  # the thesis's 60 is 61.24 rounded
+    assert list(np.round(p / 10e3) * 10) == [60.0, 300.0]  # kPa: the thesis's figures, to the nearest 10 kPa
 
 
 def test_head_and_particle_amplitudes_of_eq_3_2_3_3():
