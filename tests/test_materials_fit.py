@@ -42,7 +42,8 @@ STUDY_DEGREES = (3, 5, 7)
 STUDY_RTOL = 0.05
 #: Cost guard of the joint fit: nfev measured <= 16 (200 seeds, both materials, and from C_start = 2 x truth).
 NFEV_BOUND = 60
-#: Exactness of the interpolation kernels.
+#: Exactness of the closed-form kernels: round-off only (measured <= 2e-16); 1e-10 where log10 and 10** of
+#: arguments up to ~7 decades enter (their rounding, ~eps x 7 x ln 10, measured <= 4e-15).
 EXACT_RTOL = 1e-12
 
 
