@@ -445,7 +445,8 @@ def test_dma_tables_that_cannot_fix_the_shifts_are_refused(tmp_path, app, rows, 
 
 
 def test_an_unreachable_dask_scheduler_is_bad_input(tmp_path, app):
-    """Item 2.9: exit 2 naming the option (it waits for the connection timeout, 10 s)."""
+    """Item 2.9: exit 2 naming the option, nothing written (it waits for the connection timeout, 10 s; the
+    only test of it, to keep the suite short)."""
     pytest.importorskip("distributed")
     result = invoke(app, "sweep", write(tmp_path, SWEEP), "--runs", tmp_path / "runs", "--backend", "dask",
                     "--scheduler", "tcp://127.0.0.1:9")

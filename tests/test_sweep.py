@@ -547,11 +547,3 @@ def test_chunks_cut_under_another_plan_are_recomputed(tmp_path):
     resumed = api.sweep(point_sweep(), runs_root=runs, jobs=1)
     assert resumed.result["points_computed"] == 48
     pd.testing.assert_frame_equal(table_of(resumed), reference)
-
-
-def test_an_unreachable_dask_scheduler_fails_without_writing(tmp_path):
-    """A scheduler that cannot be reached is a bad option (exit 2 through the CLI), not a solver failure."""
-    pytest.importorskip("distributed")
-    with pytest.raises(CaseError, match="--scheduler tcp://127.0.0.1:9: cannot connect to a Dask scheduler"):
-        api.sweep(grid_sweep(), runs_root=tmp_path / "runs", backend="dask", scheduler="tcp://127.0.0.1:9")
-    assert not (tmp_path / "runs").exists()
