@@ -31,6 +31,10 @@ SHOWN_KEYS = ("p_Pa", "y0a_m", "theta0a_rad", "A_acou_m", "f_Hz", "v_um_s", "V_c
               "V_ave_um_s", "V_x_um_s", "V_y_um_s", "heading_deg", "y0a_um", "F_a_N", "thrust_N",
               "Sp", "omega_ns", "v_max_um_s", "f_at_max_Hz")
 
+#: Headline keys not printed for a tethered bar2d run (it reports thrust_N): its velocity is ~0 and its
+#: heading noise (they stay in --json and summary.json).
+MEANINGLESS_WHEN_HELD = ("V_ave_um_s", "V_x_um_s", "V_y_um_s", "heading_deg")
+
 app = typer.Typer(
     name="afms",
     help="Predict how artificial flagellated micro-swimmers move and steer (thesis models, cached runs).",
@@ -54,7 +58,7 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
         os.environ["PYTHONWARNINGS"] = "ignore"  # inherited by the worker processes started during the run
     try:
         with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
+            warnings.simplefilter("always" if verbose else "ignore")
             code = _run_and_report(command, case, as_json, force, runs, execution, verbose)
     finally:
         if saved is None:
@@ -120,8 +124,9 @@ def _run_and_report(command: str, case: Path, as_json: bool, force: bool, runs: 
     elapsed = time.perf_counter() - started
     how = "answered from the run store" if result.cached else f"computed in {elapsed:.2f} s"
     print(f"afms {command}: {how}: {result.run_dir}")
+    hidden = MEANINGLESS_WHEN_HELD if "thrust_N" in result.result else ()
     shown = [f"{key} = {result.result[key]:.6g}" for key in SHOWN_KEYS
-             if isinstance(result.result.get(key), (int, float))]
+             if isinstance(result.result.get(key), (int, float)) and key not in hidden]
     if shown:
         print("  " + ", ".join(shown))
     if result.result.get("peaks"):

@@ -226,6 +226,9 @@ def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool,
     if model.command == "beam1d" and not (isinstance(motion, dict) and "y0a" in motion):
         raise CaseError(f"{where}.case.actuation.head_motion: a model is driven by the rows' head amplitudes: give "
                         "a prescribed head_motion {y0a, theta0a, phi_h}")
+    if model.command == "bar2d" and isinstance(motion, dict) and motion.get("tethered"):
+        raise CaseError(f"{where}.case.actuation.head_motion.tethered: a held root does not swim; the experiments' "
+                        "velocities need a free swimmer (remove tethered)")
     if model.command == "bar2d" and motion is None and not any(key in actuation for key in ("force_x", "force_y")):
         raise CaseError(f"{where}.case.actuation: a bar2d model needs a head force to scale to each row's "
                         "amplitude (force_y), or a prescribed head_motion")

@@ -197,6 +197,9 @@ def _base(spec, folder: Path) -> tuple[dict, float]:
         raise CaseError([under("base", problem) for problem in error.problems]) from None
     if base.drag.model != "crft":
         raise CaseError(f"base.drag.model: fitk fits the CRFT factor K; the base case uses {base.drag.model}")
+    if base.actuation.head_motion is not None and base.actuation.head_motion.tethered:
+        raise CaseError("base.actuation.head_motion.tethered: a held root does not swim; fitk fits K to "
+                        "free-swimming velocities (remove tethered)")
     K = base.drag.K
     K_start = float(K) if isinstance(K, float) else (float(sum(K) / len(K)) if isinstance(K, list) else 1.0)
     normal = base.model_dump(mode="json", exclude_none=True)

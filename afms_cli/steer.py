@@ -35,7 +35,15 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
     from pydantic import ValidationError
 
     from afms_cli.cases.bar2d import Bar2DCase
-    from afms_cli.cases.load import _validate, command_of_case, format_validation_error, read_one_case, read_yaml, under
+    from afms_cli.cases.load import (
+        _validate,
+        another_commands_case,
+        command_of_case,
+        format_validation_error,
+        read_one_case,
+        read_yaml,
+        under,
+    )
     from afms_cli.cases.steer import SteerFile
     from afms_cli.registry import case_models
 
@@ -48,11 +56,16 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
         except ValidationError as error:
             raise CaseError(format_validation_error(error, model_cls=SteerFile)) from None
         swimmer_raw = read_one_case(spec.swimmer, folder, "swimmer", "the swimmer is one bar2d case")
-        other = command_of_case(swimmer_raw, case_models(), exclude=Bar2DCase)
-        if other is not None:
-            raise CaseError(f"swimmer: this is an afms {other} case; afms steer steers a bar2d swimmer: give a bar2d case")
+        given = copy.deepcopy(swimmer_raw)  # as written, before the steering replaces its actuation
+
+        def another_command() -> None:
+            other = command_of_case(given, case_models(), exclude=Bar2DCase)
+            if other is not None:
+                raise CaseError(under("swimmer", another_commands_case(other, "bar2d")))
+
         actuation = swimmer_raw.get("actuation")
         if not isinstance(actuation, dict) or "frequency" not in actuation:
+            another_command()
             raise CaseError("swimmer.actuation.frequency: missing (the acoustic frequency)")
         swimmer_raw["actuation"] = {key: value for key, value in actuation.items() if key not in REPLACED}
         if spec.flow is not None:
@@ -64,6 +77,7 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
         try:
             swimmer = _validate(swimmer_raw, Bar2DCase, "")
         except CaseError as error:
+            another_command()
             raise CaseError([under("swimmer", problem) for problem in error.problems]) from None
         if swimmer.numerics.formulation == "full":
             raise CaseError("swimmer.numerics.formulation: steer runs the reduced formulation (the magnet's torque "

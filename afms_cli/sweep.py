@@ -585,7 +585,7 @@ def _finish(sweep, key: str, store: RunStore, partial: Path, metadata: dict, out
     check_finite(result, "sweep")
     summary = {
         **summary_header("sweep", key, source),
-        "warnings": _warnings(table, outcome.messages),
+        "warnings": _warnings(table, outcome.messages) + _empty_reports(sweep, table),
         "tables": sorted([TABLE_FILE.removesuffix(".parquet"), *outcome.extra.get("tables", {}).keys()]),
         "result": result,
     }
@@ -650,8 +650,14 @@ def _warnings(table, messages: dict) -> list[dict]:
     return [{"bound": bound, "message": messages.get(bound, bound), "points": count} for bound, count in counts.items()]
 
 
-
-
+def _empty_reports(sweep, table) -> list[dict]:
+    """A warning for each report whose value no point has (e.g. thrust_N of untethered runs): nothing to draw."""
+    empty = [f"report[{i}] ({report.value})" for i, report in enumerate(sweep.reports)
+             if report.value not in table.column_names or table.column(report.value).null_count == table.num_rows]
+    if not empty:
+        return []
+    return [{"bound": "empty_report", "message": f"{', '.join(empty)}: no point of the sweep has this value "
+             "(a result only some cases report), so nothing is drawn", "points": table.num_rows}]
 
 
 def _answer(store: RunStore, folder: Path, key: str, computed: int, cached: bool) -> RunResult:

@@ -219,7 +219,7 @@ def test_a_key_written_twice_is_refused_with_its_line(tmp_path, app):
 
 def test_a_regular_file_as_runs_is_refused_before_any_work(tmp_path, app, monkeypatch):
     """Item 2.2: found before the solve (which never runs), exit 2."""
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d")
+    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
     blocker = tmp_path / "runs-file"
     blocker.write_text("not a folder")
     for runs in (blocker, blocker / "below"):
@@ -257,7 +257,7 @@ def test_a_read_only_filesystem_is_refused_before_any_work(tmp_path, app, monkey
         candidate.rmdir()
     if target is None:
         pytest.skip("no read-only filesystem here")
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d")
+    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
     result = invoke(app, "bar2d", write(tmp_path, BAR), "--runs", target)
     assert result.exit_code == 2 and "cannot write runs there" in result.stderr, result.output
 
@@ -403,7 +403,7 @@ def test_plausibility_ranges_cover_every_quantity_kind_of_the_cases():
 
 def test_a_steering_schedule_that_drives_nothing_is_refused(tmp_path, app, monkeypatch):
     """Item 2.6: acoustic_force 0 uN throughout, and nothing else."""
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d")
+    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
     swimmer = copy.deepcopy(BAR)
     spec = {"swimmer": swimmer, "periods": 3,
             "schedule": [{"actuator": "acoustic_force", "periods": [0, 3], "value": "0 uN"},
@@ -455,7 +455,7 @@ def test_an_unreachable_dask_scheduler_is_bad_input(tmp_path, app):
 
 def test_a_beta_regression_of_cases_given_by_their_bending_stiffness_is_refused(tmp_path, app, monkeypatch):
     """beta = mu f / E has no E when a case gives E I (flagellum.bending_stiffness): refused before any solve."""
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d")
+    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
     base = copy.deepcopy(BAR)
     base["material"] = {"viscosity": "10 Pa*s"}
     base["flagellum"]["bending_stiffness"] = "5.76e-14 N*m^2"
@@ -464,6 +464,43 @@ def test_a_beta_regression_of_cases_given_by_their_bending_stiffness_is_refused(
            "fit": {"mode": "per_case"}, "regression": [{"name": "b", "x": "beta", "form": "linear", "points": "fits"}]}
     refused(invoke(app, "fitk", write(tmp_path, fit, "fit.yaml"), "--runs", tmp_path / "runs"),
             "regression[0] (b): x = beta is mu f / E, and case 'a' gives flagellum.bending_stiffness", tmp_path / "runs")
+
+
+@pytest.mark.parametrize("options, message", [
+    (("--jobs", "0"), "--jobs: must be >= 1, got 0"),
+    (("--backend", "spark"), "--backend: must be one of loky, dask, got 'spark'"),
+], ids=["no workers", "unknown backend"])
+def test_bad_sweep_options_are_refused(tmp_path, app, options, message):
+    refused(invoke(app, "sweep", write(tmp_path, SWEEP), "--runs", tmp_path / "runs", *options), message,
+            tmp_path / "runs")
+
+
+def test_a_report_on_a_value_no_point_has_is_named(tmp_path, app):
+    """thrust_N is reported by tethered runs only: a sweep of free runs drawing it warns instead of a blank plot."""
+    spec = {"command": "bar2d", "base": copy.deepcopy(BAR),
+            "axes": [{"parameter": "fluid.viscosity", "values": ["0.1 Pa*s", "0.2 Pa*s"]}],
+            "report": [{"kind": "lines", "x": "fluid.viscosity", "value": "thrust_N"}]}
+    result = invoke(app, "sweep", write(tmp_path, spec), "--runs", tmp_path / "runs", "--jobs", "1")
+    assert result.exit_code == 0, result.output
+    assert "warning: [empty_report] report[0] (thrust_N): no point of the sweep has this value" in result.stderr
+
+
+NAVIGATION = {"waypoints": [["-300 um", "0 um"]], "acoustic_force": "4 uN", "arrival_radius": "40 um"}
+
+
+@pytest.mark.parametrize("spec, message", [
+    ({"navigation": {**NAVIGATION, "actuators": "acoustic+magnetic", "field_strength": "10 mT"}},
+     "navigation with actuators acoustic+magnetic needs magnet and navigation.field_strength"),
+    ({"navigation": {**NAVIGATION, "actuators": "acoustic"},
+      "schedule": [{"actuator": "acoustic_angle", "periods": [0, 3], "value": "90 deg"}]},
+     "navigation commands acoustic_angle: remove them from the schedule"),
+    ({"schedule": [{"actuator": "field_angle", "periods": [0, 3], "value": "90 deg"}]},
+     "act on a magnet: give magnet"),
+], ids=["magnetic without a magnet", "a commanded angle scheduled", "a field without a magnet"])
+def test_bad_navigation_is_refused(tmp_path, app, monkeypatch, spec, message):
+    never_solve(monkeypatch, "afms_cli.solvers.bar2d:integrate")
+    spec = {"swimmer": copy.deepcopy(BAR), "periods": 3, **spec}
+    refused(invoke(app, "steer", write(tmp_path, spec), "--runs", tmp_path / "runs"), message, tmp_path / "runs")
 
 
 # --------------------------------------------------------------------------------------- 2.11 messages

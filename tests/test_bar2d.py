@@ -527,8 +527,9 @@ def test_per_bar_K_and_given_coefficients_reproduce_the_single_K():
     single = bar2d.solve_point(case_of(UNIFORM_HEADLESS, bars=5, periods=3, velocity_periods=1, rtol=1e-9))
     per_bar = copy.deepcopy(UNIFORM_HEADLESS)
     per_bar["drag"] = {"model": "crft", "K": [3.2] * 5}
+    # the same drag arrays, so the same arithmetic: equal up to a few ulps of the summary's own operations
     assert bar2d.solve_point(case_of(per_bar, bars=5, periods=3, velocity_periods=1, rtol=1e-9)).summary[
-        "V_ave_um_s"] == pytest.approx(single.summary["V_ave_um_s"], rel=V_AVE_NOISE * 1e-9)
+        "V_ave_um_s"] == pytest.approx(single.summary["V_ave_um_s"], rel=1e-14, abs=0)
     c_par, c_perp = float(single.tables["bars"]["c_par_Pa_s"][0]), float(single.tables["bars"]["c_perp_Pa_s"][0])
     given = copy.deepcopy(UNIFORM_HEADLESS)
     given["drag"] = {"model": "coefficients", "c_par": f"{c_par!r} Pa*s", "c_perp": f"{c_perp!r} Pa*s"}

@@ -244,8 +244,12 @@ def test_stiff_swimmer_moves_as_rigid_body(bent):
         q = solve_full(**kw)
         deviation[eta] = np.abs(q - rigid).max()
         roundoff[eta] = matrix.shape[0] * EPS * np.linalg.cond(matrix) * np.abs(q).max()  # worst case
-    # tenfold per decade of eta, up to the second-order part (~ deviation / |v|) and the solve's round-off
-    slack = deviation[1e5] / np.abs(rigid).max() + 2 * roundoff[1e6] / deviation[1e6]
+    # the deviation is the flagellum's compliance, small against the motion itself (an absolute check that
+    # does not depend on the ratio below: a wrong rigid reference fails it)
+    assert deviation[1e6] < 1e-3 * np.abs(rigid).max()
+    # tenfold per decade of eta, up to the second-order part (~ deviation / |v| at the larger eta) and the
+    # solve's round-off
+    slack = 10 * deviation[1e6] / np.abs(rigid).max() + 2 * roundoff[1e6] / deviation[1e6]
     assert deviation[1e5] / deviation[1e6] == pytest.approx(10.0, rel=slack)
 
 

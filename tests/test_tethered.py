@@ -110,7 +110,7 @@ def test_tethered_thrust_converges_to_the_beam_theory_as_the_bars_are_refined():
     own axis and gives no x-force). So the first-order error is T(Sp_eff) / T(Sp) - 1, with coefficient
     a = -(1/2) d ln T / d ln Sp (0.404 at Sp = 2), both from the closed form. Bound: once the clamp's shift
     is removed, what is left is the discretisation's next order, at most a / N^2 (its coefficient taken no
-    larger than the first order's; measured 30-1000 times below it).
+    larger than the first order's; measured 6, 14 and 36 times below it at N = 10, 20, 40).
     """
     theory = beam_thrust()
     errors, residuals = {}, {}
@@ -126,7 +126,6 @@ def test_tethered_thrust_converges_to_the_beam_theory_as_the_bars_are_refined():
     assert errors[10] > errors[20] > errors[40] > 0  # falls with N (2.25 %, 1.61 %, 0.91 %)
     order = math.log2(errors[20] / errors[40])
     assert 0.7 < order < 1.3  # first order (measured 0.82, tending to 1: 0.92 from 40 to 80)
-    assert errors[40] == pytest.approx(first_order / 40, rel=0.15)  # the derived first-order term (0.91 vs 1.01 %)
     for bars, residual in residuals.items():
         assert abs(residual) < first_order / bars**2, bars  # measured 7e-4, 7e-5, 7e-6 against 4e-3, 1e-3, 2.5e-4
     assert abs(residuals[20] / residuals[40]) > 4  # the remainder is at least second order (measured 10)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import Discriminator, Field, Tag, model_serializer, model_validator
+from pydantic import Discriminator, Field, Tag, ValidationInfo, model_serializer, model_validator
 
 from afms_cli.cases.k_formula import KFormula
 from afms_cli.cases.materials import MasterSource, RederivesMaterial, with_master_values
@@ -115,9 +115,8 @@ class Bar2DMaterial(MasterSource):
         if self.master is None:
             if self.at is not None:
                 raise ValueError("'at' places the case on a master curve: give material.from (a master-curve file)")
-            if self.viscosity is None:
-                missing = "youngs_modulus, viscosity" if self.youngs_modulus is None else "viscosity"
-                raise ValueError(f"{missing}: missing (required), or give material.from (a master-curve file)")
+            if self.viscosity is None:  # E may come from flagellum.bending_stiffness: the case's validator checks it
+                raise ValueError("viscosity: missing (required), or give material.from (a master-curve file)")
         return self
 
 
@@ -265,7 +264,8 @@ class Bar2DActuation(Section):
                                  "unused: remove them (the head force needed is reported as F_a_N)")
             if self.head_motion.tethered and _nonzero(self.force_x):
                 raise ValueError("head_motion.tethered holds the root's x; force_x would be unused: remove it "
-                                 "(the force that holds it is reported as thrust_N)")
+                                 "(the fluid's period-mean force on the held swimmer, minus the force that holds "
+                                 "it, is reported as thrust_N)")
             if self.target_y0a is not None:
                 raise ValueError("head_motion prescribes y0a; remove target_y0a")
         return self
@@ -427,12 +427,16 @@ class Bar2DCommandCase(Bar2DCase):
     """Case of the `afms bar2d` command: a Bar2DCase that also carries its own forcing.
 
     A swimmer with no head force or torque, no head_motion and no flow never moves (the run would only
-    report a settling warning), so it is refused. afms steer and afms fitk validate their swimmers as plain
-    Bar2DCase: their forcing comes from the steering schedule or from each FSI row.
+    report a settling warning), so it is refused. A point of a scan, series or sweep (validated with
+    cases.section.POINT_CONTEXT) may be unforced, as on a V(F) curve through the origin: it is at rest.
+    afms steer and afms fitk validate their swimmers as plain Bar2DCase: their forcing comes from the
+    steering schedule or from each FSI row.
     """
 
     @model_validator(mode="after")
-    def _forced(self):
+    def _forced(self, info: ValidationInfo):
+        if (info.context or {}).get("point"):
+            return self
         actuation, flow = self.actuation, self.flow
         motion = actuation.head_motion
         forced = (any(_acts(getattr(actuation, name)) for name in ("force_x", "force_y", "torque"))

@@ -21,6 +21,7 @@ from typing import Any, Callable, ClassVar, Literal, Mapping
 from pydantic import BaseModel, Field, ValidationError
 
 from afms_cli.cases.models import Section
+from afms_cli.cases.section import POINT_CONTEXT
 from afms_cli.cases.reading import read_yaml  # noqa: F401 - the reader every input file goes through
 from afms_cli.errors import CaseError, shorten, shown
 
@@ -485,7 +486,7 @@ OtherModels = Callable[[], Mapping[str, type[BaseModel]]]
 
 def _validate(raw: dict, model_cls: type[BaseModel], where: str, others: OtherModels | None = None) -> BaseModel:
     try:
-        return model_cls.model_validate(raw)
+        return model_cls.model_validate(raw, context=POINT_CONTEXT if where else None)
     except ValidationError as error:
         lines = case_problems(error, raw, model_cls, others) if not where else \
             format_validation_error(error, model_cls=model_cls)
@@ -513,9 +514,14 @@ def case_problems(error: ValidationError, raw: Any, model_cls: type[BaseModel], 
         other = command_of_case(raw, models, exclude=model_cls)
         if other is not None:
             expected = next((name for name, cls in models.items() if _related(cls, model_cls)), model_cls.__name__)
-            return [f"this is an afms {other} case, not an afms {expected} case (it validates as {other}): run "
-                    f"`afms {other}` on it, or give a {expected} case here"]
+            return [another_commands_case(other, expected)]
     return format_validation_error(error, model_cls=model_cls)
+
+
+def another_commands_case(other: str, expected: str) -> str:
+    """The one line for a case of command `other` given where a case of `expected` belongs."""
+    return (f"this is an afms {other} case, not an afms {expected} case (it validates as {other}): run "
+            f"`afms {other}` on it, or give a {expected} case here")
 
 
 def _related(a: type, b: type) -> bool:

@@ -3,8 +3,9 @@
 Every YAML file afms reads (case, sweep, fit, steering and compare-exp files, K-formula and master-curve
 files) goes through `read_yaml`. What it refuses, each as one CaseError line naming the file:
 
-* a file larger than `MAX_YAML_BYTES` (read through a bounded read, so `/dev/zero` or a FIFO cannot hang
-  it);
+* a file larger than `MAX_YAML_BYTES` (read through a bounded read, so `/dev/zero` cannot hang it; a FIFO
+  nobody writes to reads as empty);
+* an empty file;
 * text that is not UTF-8 (a byte-order mark is accepted);
 * YAML whose aliases expand to more than `MAX_EXPANDED_NODES` nodes (a "billion laughs" file of a few
   hundred bytes), nests deeper than `MAX_DEPTH`, or refers to itself. The composed node graph is measured
@@ -18,6 +19,7 @@ documents, about 5x faster.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from afms_cli.errors import CaseError, shorten, shown
@@ -47,8 +49,9 @@ def _construct_mapping(loader, node, deep=False):
         key = loader.construct_object(key_node, deep=True)
         try:
             duplicate = key in seen
-        except TypeError:  # an unhashable key: let the constructor say so
-            break
+        except TypeError:  # a list or a mapping as a key
+            raise CaseError(f"line {key_node.start_mark.line + 1}: a key must be a plain value, not a "
+                            f"{'list' if isinstance(key, list) else 'mapping'}") from None
         if duplicate:
             raise CaseError(f"line {key_node.start_mark.line + 1}: key {shown(key)} appears twice")
         seen.add(key)
@@ -121,10 +124,16 @@ def read_text(path: str | Path, what: str, limit: int = MAX_YAML_BYTES) -> str:
     """The UTF-8 text of an input file of at most `limit` bytes; CaseError (naming the file) otherwise."""
     path = Path(path)
     try:
-        with open(path, "rb") as stream:
+        # non-blocking open: a FIFO nobody writes to gives end-of-file instead of waiting forever (a pipe
+        # with a writer, `afms beam1d <(generate-case)`, is read as usual: the reads below block again)
+        handle = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        os.set_blocking(handle, True)
+        with os.fdopen(handle, "rb") as stream:
             data = stream.read(limit + 1)
     except OSError as error:
         raise CaseError(f"cannot read the {what} ({error.strerror or error})", source=str(path)) from None
+    if not data.strip():
+        raise CaseError(f"the {what} is empty", source=str(path))
     if len(data) > limit:
         raise CaseError(f"the {what} is larger than {limit / 2**20:g} MiB, the most afms reads as YAML "
                         "(tables belong in CSV files)", source=str(path))

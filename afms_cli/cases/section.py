@@ -7,6 +7,11 @@ from typing import Annotated
 from pydantic import BaseModel, BeforeValidator, ConfigDict
 
 
+#: The validation context of one point of a scan, series or sweep: a case model may allow a point what it
+#: refuses a whole case (cases.bar2d.Bar2DCommandCase lets a point be unforced).
+POINT_CONTEXT = {"point": True}
+
+
 class Section(BaseModel):
     """Base of every case section: unknown keys are errors, values are frozen."""
 

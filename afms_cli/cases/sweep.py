@@ -47,7 +47,7 @@ from afms_cli.cases.load import (
     under,
 )
 from afms_cli.cases.models import Section
-from afms_cli.cases.section import Title
+from afms_cli.cases.section import POINT_CONTEXT, Title
 from afms_cli.errors import CaseError
 
 #: Short names of the dimensionless groups (Sec 3.7-3.8) an axis may use.
@@ -424,7 +424,7 @@ def _validate_with(model_cls, base_normal: dict, overrides: dict, where: str):
     for path, value in overrides.items():
         _set_path(raw, path, value)
     try:
-        return model_cls.model_validate(raw)
+        return model_cls.model_validate(raw, context=POINT_CONTEXT)
     except ValidationError as error:
         shown = ", ".join(f"{path} = {value}" for path, value in overrides.items())
         lines = format_validation_error(error, model_cls=model_cls)

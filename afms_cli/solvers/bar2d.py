@@ -279,8 +279,7 @@ def build_model(case: Bar2DCase) -> Model:
     l = flagellum.length / (2 * bars)
     scales = Scales(l, case.actuation.frequency, case.fluid.viscosity)
     mu, f = scales.viscosity, scales.frequency
-    widths = crft.bar_widths(flagellum.width, flagellum.taper, flagellum.taper_power, bars)  # Eq 4.39
-    I = bar_second_moments(case)
+    widths, I = bar_sections(case)
     joint_I = 0.5 * (I[:-1] + I[1:])  # Eq 4.35, the mean of neighbouring bars
     modulus = bending_modulus(case, I)
     c_par, c_perp, K = drag_coefficients(case, widths)
@@ -322,11 +321,11 @@ def build_model(case: Bar2DCase) -> Model:
     )
 
 
-def bar_second_moments(case: Bar2DCase) -> np.ndarray:
-    """I_i of each bar (m^4), shape (N,): the section at the bar's width (Eq 4.39) and the case's convention."""
+def bar_sections(case: Bar2DCase) -> tuple[np.ndarray, np.ndarray]:
+    """Each bar's width W_y,i (m, Eq 4.39) and second moment I_i (m^4, the case's convention), shapes (N,)."""
     flagellum = case.flagellum
     widths = crft.bar_widths(flagellum.width, flagellum.taper, flagellum.taper_power, case.numerics.bars)
-    return crft.second_moment(flagellum.section, widths, flagellum.depth, flagellum.second_moment)
+    return widths, crft.second_moment(flagellum.section, widths, flagellum.depth, flagellum.second_moment)
 
 
 def bending_modulus(case: Bar2DCase, second_moments: np.ndarray) -> float:
@@ -667,7 +666,9 @@ def period_thrusts(model: Model, run: Integration, samples: int) -> np.ndarray:
 
 
 def _spread(values: np.ndarray) -> float:
-    """(max - min) / |mean| of the settling window's values (inf if it cannot be judged)."""
+    """(max - min) / |mean| of the settling window's values (inf if it cannot be judged; 0 at rest)."""
+    if values.size > 1 and not np.any(values):
+        return 0.0  # an unforced point of a scan: at rest, and settled
     mean = abs(values.mean()) if values.size else 0.0
     return float((values.max() - values.min()) / mean) if values.size > 1 and mean > 0 else math.inf
 
