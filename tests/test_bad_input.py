@@ -181,6 +181,30 @@ def test_recursive_and_deeply_nested_yaml_are_refused(tmp_path, app):
             "nested deeper than", tmp_path / "runs")
 
 
+def test_empty_files_unhashable_keys_and_unwritten_fifos_are_refused(tmp_path, app):
+    refused(invoke(app, "beam1d", write(tmp_path, "\n# nothing\n", "empty.yaml"), "--runs", tmp_path / "runs"),
+            "the case file is empty", tmp_path / "runs")
+    refused(invoke(app, "beam1d", write(tmp_path, "? [1, 2]\n: 3\n", "key.yaml"), "--runs", tmp_path / "runs"),
+            "line 1: a key must be a plain value, not a list", tmp_path / "runs")
+    if hasattr(os, "mkfifo"):
+        fifo = tmp_path / "fifo.yaml"
+        os.mkfifo(fifo)  # nobody writes to it: read as empty at once, not waited on for ever
+        refused(invoke(app, "beam1d", fifo, "--runs", tmp_path / "runs"), "the case file is empty", tmp_path / "runs")
+
+
+def test_a_pipe_with_a_writer_is_read(tmp_path):
+    """`afms beam1d <(generate-case)`: a FIFO with a writer is read as a file (blocking reads)."""
+    from afms_cli.cases.reading import read_yaml
+
+    read_end, write_end = os.pipe()
+    os.write(write_end, yaml.safe_dump(BEAM).encode())
+    os.close(write_end)
+    try:
+        assert read_yaml(f"/dev/fd/{read_end}") == BEAM
+    finally:
+        os.close(read_end)
+
+
 def test_merge_keys_are_standard_yaml_and_accepted(tmp_path):
     """`<<: *anchor` merges a mapping; the case's own keys win; the case is the written-out one (same key)."""
     from afms_cli.cases.load import load_case
@@ -551,6 +575,27 @@ def test_solver_steps_are_shown_only_with_verbose(tmp_path, app):
     verbose = invoke(app, "beam1d", path, "--runs", tmp_path / "runs", "--force", "--verbose")
     assert verbose.exit_code == 0 and re.search(r"^modes \d+ -> \d+: relative change", verbose.stderr, re.M), \
         verbose.stderr
+
+
+def test_a_tethered_fit_base_is_refused(tmp_path, app, monkeypatch):
+    """A held root does not swim: fitk fits K to free-swimming velocities (it failed after 8 solves before)."""
+    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
+    base = copy.deepcopy(BAR)
+    base["actuation"] = {"frequency": "1000 Hz", "head_motion": {"y0a": "20 um", "tethered": True}}
+    (tmp_path / "fsi.csv").write_text("case,mu_Pa_s,V_ave_um_s\na,0.1,380\n")
+    fit = {"base": base, "fsi": {"table": "fsi.csv", "columns": {"mu_Pa_s": "fluid.viscosity"}}}
+    refused(invoke(app, "fitk", write(tmp_path, fit, "fit.yaml"), "--runs", tmp_path / "runs"),
+            "base.actuation.head_motion.tethered: a held root does not swim", tmp_path / "runs")
+
+
+def test_a_scan_may_pass_through_zero_forcing(tmp_path, app):
+    """V(F) through the origin: a point at F = 0 is at rest (V = 0, settled), only a whole unforced case is refused."""
+    raw = {**copy.deepcopy(BAR), "scan": {"parameter": "actuation.force_y.amplitude", "values": ["0 uN", "1 uN"]}}
+    result = invoke(app, "bar2d", write(tmp_path, raw), "--runs", tmp_path / "runs", "--json")
+    assert result.exit_code == 0, result.output
+    points = json.loads(result.stdout)["points"]
+    assert points[0]["V_ave_um_s"] == 0.0 and points[0]["settled"] and points[1]["V_ave_um_s"] > 0
+    assert "unsettled" not in result.stderr
 
 
 def test_a_bar2d_case_with_no_forcing_is_refused(tmp_path, app):

@@ -151,9 +151,10 @@ def read_yaml(path: str | Path, what: str = "case file") -> dict:
     loader = _loader_class()(text)
     try:
         node = loader.get_single_node()
-        if node is not None:
-            expanded_size(node)
-        data = loader.construct_document(node) if node is not None else None
+        if node is None:  # nothing but comments
+            raise CaseError(f"the {what} is empty")
+        expanded_size(node)
+        data = loader.construct_document(node)
     except CaseError as error:
         raise CaseError(error.problems, source=str(path)) from None
     except yaml.YAMLError as error:
