@@ -96,8 +96,10 @@ def _velocity(folder: Path) -> str:
         measured = first[first["V_exp_um_s"].notna()]
         if len(measured):
             xerr = measured["y0a_err_um"] if x == "y0a_um" and measured["y0a_err_um"].notna().any() else None
-            ax.errorbar(measured[x], measured["V_exp_um_s"], yerr=measured["V_exp_err_um_s"].fillna(0.0).to_numpy(),
-                        xerr=None if xerr is None else xerr.fillna(0.0).to_numpy(), fmt="o", color="C0", ms=6,
+            # astype(float) first: a column of only nulls is object-typed (pandas deprecates fillna's downcast)
+            ax.errorbar(measured[x], measured["V_exp_um_s"],
+                        yerr=measured["V_exp_err_um_s"].astype(float).fillna(0.0).to_numpy(),
+                        xerr=None if xerr is None else xerr.astype(float).fillna(0.0).to_numpy(), fmt="o", color="C0", ms=6,
                         capsize=3, label="experiment", zorder=5)
         fsi = first[first["V_fsi_um_s"].notna()]
         if len(fsi):
