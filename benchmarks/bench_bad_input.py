@@ -73,13 +73,13 @@ def main() -> None:
             median, code = process_times(afms + ["beam1d", str(path), "--runs", runs])
             size = "" if path.is_char_device() else f", {path.stat().st_size:,} bytes"
             print(f"refusing {label + size + ':':<26} median {median:.3f} s (exit {code})")
-        text = "values:\n" + "".join(f"  - {i}.5 um\n" for i in range(110_000))
+        text = "values:\n" + "".join(f"  - {i}.5 um\n" for i in range(60_000))
         (folder / "values.yaml").write_text(text)
         size = (folder / "values.yaml").stat().st_size
         c_time = best_of(lambda: reading.read_yaml(folder / "values.yaml"))
         python_loader = getattr(yaml, "SafeLoader")
         python_time = best_of(lambda: yaml.load(text, Loader=python_loader), runs=2)
-        print(f"reading {size / 2**20:.2f} MiB of YAML (110,000 values): afms (libyaml {yaml.__with_libyaml__}, "
+        print(f"reading {size / 2**20:.2f} MiB of YAML (60,000 values): afms (libyaml {yaml.__with_libyaml__}, "
               f"with its checks) {c_time:.3f} s; PyYAML's pure-Python SafeLoader {python_time:.3f} s")
         case = load_case(REPO / "configs" / "fig4-3.yaml", SOLVERS["bar2d"].load("case_model")).points[0].case
         walk = best_of(lambda: plausibility_warnings(case), runs=50)

@@ -24,7 +24,8 @@ from pathlib import Path
 
 from afms_cli.errors import CaseError, shorten, shown
 
-#: Largest YAML input file (bytes). Case files are a few kB; 1 MiB holds 100,000 scan values.
+#: Largest YAML input file (bytes). Case files are a few kB; 1 MiB holds some 70,000 written-out values
+#: (a longer scan is a {start, stop, num} range).
 MAX_YAML_BYTES = 1 << 20
 #: Most nodes a document may have once its aliases are expanded (a 1 MiB file without aliases has fewer).
 MAX_EXPANDED_NODES = 250_000
