@@ -97,6 +97,7 @@ bench:
 	$(PYTHON) benchmarks/bench_fitk.py
 	$(PYTHON) benchmarks/bench_steer.py
 	$(PYTHON) benchmarks/bench_compare_exp.py
+	$(PYTHON) benchmarks/bench_bad_input.py
 
 clean-runs:
 	rm -rf runs
