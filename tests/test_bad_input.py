@@ -320,21 +320,25 @@ def test_a_byte_order_mark_is_accepted(tmp_path):
 # ------------------------------------------------------------------------ 2.4 and 2.5 absurd magnitudes
 
 
-def test_an_absurd_length_fails_clearly_naming_the_case(tmp_path, app):
+def _overflowing(command: str, base: dict, section: str, key: str, value: str) -> tuple[str, dict]:
+    raw = copy.deepcopy(base)
+    raw.setdefault(section, {})[key] = value
+    return command, raw
+
+
+@pytest.mark.parametrize("command, raw, parameters, implausible", [
+    (*_overflowing("beam1d", BEAM, "flagellum", "length", "1e300 m"), "L=1e+300 m", "flagellum.length = 1e+300 m"),
+    ("beam1d", {"groups": {"Sp": 2, "omega_ns": 1e300, "gamma": 0, "xi0a": 1e-3, "theta0a": 0, "phi_h": "180 deg"}},
+     "omega_ns=1e+300", "groups.omega_ns"),
+    (*_overflowing("bar2d", BAR, "material", "youngs_modulus", "1e300 Pa"), "E=1e+300 Pa",
+     "material.youngs_modulus = 1e+300 Pa"),
+], ids=["beam1d length", "resonance index", "bar2d modulus"])
+def test_an_absurd_magnitude_that_overflows_fails_clearly(tmp_path, app, command, raw, parameters, implausible):
     """Item 2.4: overflow inside the solver is a clear failure (exit 1) with the case's parameters and the
     implausible value, and no numpy warning on stderr."""
-    raw = copy.deepcopy(BEAM)
-    raw["flagellum"]["length"] = "1e300 m"
-    line = refused(invoke(app, "beam1d", write(tmp_path, raw), "--runs", tmp_path / "runs"), "L=1e+300 m",
+    line = refused(invoke(app, command, write(tmp_path, raw), "--runs", tmp_path / "runs"), parameters,
                    tmp_path / "runs", code=1)
-    assert "implausible input: flagellum.length = 1e+300 m" in line
-
-
-def test_an_absurd_resonance_index_fails_clearly(tmp_path, app):
-    raw = {"groups": {"Sp": 2, "omega_ns": 1e300, "gamma": 0, "xi0a": 1e-3, "theta0a": 0, "phi_h": "180 deg"}}
-    line = refused(invoke(app, "beam1d", write(tmp_path, raw), "--runs", tmp_path / "runs"), "omega_ns=1e+300",
-                   tmp_path / "runs", code=1)
-    assert "implausible input: groups.omega_ns" in line
+    assert f"implausible input: {implausible}" in line
 
 
 def test_an_absurd_angle_is_refused(tmp_path, app):
@@ -343,14 +347,6 @@ def test_an_absurd_angle_is_refused(tmp_path, app):
     refused(invoke(app, "bar2d", write(tmp_path, raw), "--runs", tmp_path / "runs"),
             "initial.angle: must be <= 1e+09 deg, got 1e+300 deg (beyond it a double cannot place the direction)",
             tmp_path / "runs")
-
-
-def test_an_implausible_bar2d_case_that_overflows_names_its_implausible_value(tmp_path, app):
-    raw = copy.deepcopy(BAR)
-    raw["material"]["youngs_modulus"] = "1e300 Pa"
-    line = refused(invoke(app, "bar2d", write(tmp_path, raw), "--runs", tmp_path / "runs"), "E=1e+300 Pa",
-                   tmp_path / "runs", code=1)
-    assert "implausible input: material.youngs_modulus = 1e+300 Pa" in line
 
 
 def test_a_heave_larger_than_the_flagellum_is_refused(tmp_path, app):
