@@ -27,6 +27,7 @@ import yaml
 from afms_cli import api
 from afms_cli.registry import SOLVERS
 from tests.conftest import CONFIGS, INITIAL_SWIMMER, SEC39_SWIMMER, SEED
+from tests.test_compare_exp import synthetic_dma
 
 #: The commands that draw plots.
 PLOTTING = sorted(name for name, entry in SOLVERS.items() if entry.plot)
@@ -343,19 +344,6 @@ def _steer_navigation(tmp_path):
                       "navigation": navigation}, runs_root=tmp_path)
 
 
-def _synthetic_dma(rng) -> str:
-    """tests/test_compare_exp.py's DMA rows: a cubic master curve shifted by WLF (C1 = 10, C2 = 60)."""
-    lines = ["T_C,f_Hz,E_storage_Pa,tan_delta"]
-    for T in (5, 10, 15, 20, 25):
-        shift = -10.0 * (T - 25.0) / (60.0 + T - 25.0)
-        for f in np.logspace(-1, 2, 13):
-            x = (np.log10(f) + shift - 2.5) / 3.0
-            E = 10 ** (7.5 + 0.5 * x + 0.1 * x**2 - 0.05 * x**3) * (1 + 0.01 * rng.standard_normal())
-            tan = 10 ** (-0.8 + 0.2 * x - 0.15 * x**2) * (1 + 0.02 * rng.standard_normal())
-            lines.append(f"{T},{f:.6g},{E:.6g},{tan:.6g}")
-    return "\n".join(lines) + "\n"
-
-
 def _compare_experiments(tmp_path):
     """tests/test_compare_exp.py::test_every_plot_is_drawn's experiments: calibration, curves, FSI column."""
     _write(tmp_path, "rows.csv", "swimmer,f_Hz,Vpp_V,y0a_um,V_ave_um_s,V_fsi_um_s\n"
@@ -368,7 +356,7 @@ def _compare_experiments(tmp_path):
 
 
 def _compare_materials(tmp_path):
-    _write(tmp_path, "dma.csv", _synthetic_dma(np.random.default_rng(SEED)))
+    _write(tmp_path, "dma.csv", synthetic_dma(np.random.default_rng(SEED)))
     path = _write(tmp_path, "m.yaml", {"dma": {"table": "dma.csv", "degree": 3, "iet": {"modulus": "20 MPa"}}})
     return api.compare_exp(path, runs_root=tmp_path / "runs")
 
