@@ -17,7 +17,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable
 
-from afms_cli.runs import RunResult, run
+from afms_cli.engine.pipeline import RunResult, run
 
 
 def head(case: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
@@ -50,7 +50,7 @@ def fitk(fit_file: str | Path | dict, *, runs_root: str | Path = "runs", force: 
     'regression' and, for mode shared, 'shared'; run.table reads 'fits', 'evaluations', 'trajectories',
     'regression'; run.run_dir / 'regression.yaml' is a K-formula file for `drag.K: {from: ...}`.
     """
-    from afms_cli.fitk import run_fitk
+    from afms_cli.workflows.fitk.run import run_fitk
 
     return run_fitk(fit_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
 
@@ -64,7 +64,7 @@ def compare_exp(compare_file: str | Path | dict, *, runs_root: str | Path = "run
     run.table reads 'predictions', 'curves', 'calibration', 'master_curve', 'dma_points', 'shift_factors';
     run.run_dir / 'master.yaml' is a master-curve file for `material: {from: ..., at: actuation}`.
     """
-    from afms_cli.compare_exp import run_compare_exp
+    from afms_cli.workflows.compare_exp.run import run_compare_exp
 
     return run_compare_exp(compare_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
 
@@ -76,7 +76,7 @@ def steer(steer_file: str | Path | dict, *, runs_root: str | Path = "runs", forc
     run.result holds 'final_heading_deg', 'path_length_um' and, for navigation, 'waypoints_reached',
     'max_cross_track_um'; run.table reads 'trajectory', 'periods', 'frames', 'waypoints'.
     """
-    from afms_cli.steer import run_steer
+    from afms_cli.workflows.steer.run import run_steer
 
     return run_steer(steer_file, runs_root=runs_root, force=force, progress=progress)
 
@@ -84,12 +84,12 @@ def steer(steer_file: str | Path | dict, *, runs_root: str | Path = "runs", forc
 def sweep(sweep_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
           backend: str = "loky", scheduler: str | None = None,
           progress: Callable[[str], None] | None = None) -> RunResult:
-    """A sweep or an optimisation over any built solver; resumes an interrupted one (see afms_cli.sweep).
+    """A sweep or an optimisation over any built solver; resumes an interrupted one (see afms_cli.workflows.sweep.run).
 
     run.result holds 'points', 'points_computed', 'points_cached', 'points_failed', 'table' (the Parquet
     file, a row per point) and, for an optimisation, 'optimum'; run.table('sweep') reads the table.
     """
-    from afms_cli.sweep import Execution, run_sweep
+    from afms_cli.workflows.sweep.run import Execution, run_sweep
 
     return run_sweep(sweep_file, runs_root=runs_root, force=force,
                      execution=Execution(jobs=jobs, backend=backend, scheduler=scheduler), progress=progress)

@@ -1,4 +1,4 @@
-"""The `afms` command line: parses arguments, calls afms_cli.runs.run, turns exceptions into exit codes.
+"""The `afms` command line: parses arguments, calls afms_cli.engine.pipeline.run, turns exceptions into exit codes.
 
 Exit codes: 0 done (warnings allowed); 1 a solver failed; 2 bad input or a command not built yet; 3 a sweep
 finished but some of its points failed;
@@ -24,7 +24,7 @@ from afms_cli.errors import (
     EXIT_SOLVER_FAILED,
     shorten,
 )
-from afms_cli.registry import SOLVERS
+from afms_cli.engine.registry import SOLVERS
 
 #: Headline keys printed (in this order) by the human-readable output, when present.
 SHOWN_KEYS = ("p_Pa", "y0a_m", "theta0a_rad", "A_acou_m", "f_Hz", "v_um_s", "V_cs_1e6", "c_bar", "efficiency",
@@ -74,13 +74,13 @@ def _run(command: str, case: Path, as_json: bool, force: bool, runs: Path, execu
 def _run_and_report(command: str, case: Path, as_json: bool, force: bool, runs: Path, execution: dict | None,
                     verbose: bool) -> int:
     from afms_cli.errors import CaseError, NotBuiltError, SolverError
-    from afms_cli.runs import run
+    from afms_cli.engine.pipeline import run
 
     started = time.perf_counter()
     detail = _stderr if verbose else None
     try:
         if execution is not None and command == "sweep":
-            from afms_cli.sweep import Execution, run_sweep
+            from afms_cli.workflows.sweep.run import Execution, run_sweep
 
             result = run_sweep(case, runs_root=runs, force=force, execution=Execution(**execution), progress=_stderr)
         elif execution is not None:  # another command that runs itself (fitk), with its options

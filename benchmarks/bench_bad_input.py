@@ -51,10 +51,10 @@ def best_of(function, runs: int = 5) -> float:
 
 
 def main() -> None:
-    from afms_cli.cases import reading
-    from afms_cli.cases.load import load_case
-    from afms_cli.registry import SOLVERS
-    from afms_cli.solvers.base import plausibility_warnings
+    from afms_cli.inputs import files as reading
+    from afms_cli.inputs.expand import load_case
+    from afms_cli.engine.registry import SOLVERS
+    from afms_cli.models.base import plausibility_warnings
 
     print(f"machine: {machine()}")
     afms = [sys.executable, "-m", "afms_cli"]

@@ -24,8 +24,8 @@ from _machine import machine  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from afms_cli.cases.bar2d import Bar2DCase  # noqa: E402
-from afms_cli.solvers import bar2d  # noqa: E402
+from afms_cli.models.bar2d.case import Bar2DCase  # noqa: E402
+from afms_cli.models.bar2d import solve as bar2d  # noqa: E402
 
 TOLERANCES = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
 REPEATS = 5

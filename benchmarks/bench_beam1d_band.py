@@ -17,10 +17,10 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _machine import machine  # noqa: E402
 
-from afms_cli.cases.load import load_case  # noqa: E402
-from afms_cli.cases.models import Beam1DCase  # noqa: E402
-from afms_cli.solvers import beam1d  # noqa: E402
-from afms_cli.solvers.peaks import locate_peaks  # noqa: E402
+from afms_cli.inputs.expand import load_case
+from afms_cli.schema.common import Beam1DCase  # noqa: E402
+from afms_cli.models.beam1d import solve as beam1d  # noqa: E402
+from afms_cli.models.beam1d.peaks import locate_peaks  # noqa: E402
 
 CASE = Path(__file__).resolve().parents[1] / "configs" / "table3-3-optimized.yaml"
 REPEATS = 5

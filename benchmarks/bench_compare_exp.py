@@ -23,10 +23,10 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from afms_cli import api  # noqa: E402
-from afms_cli.compare_exp import load_compare  # noqa: E402
-from afms_cli.experiments import read_dma  # noqa: E402
-from afms_cli.solvers.compare_exp import predict  # noqa: E402
-from afms_cli.solvers.materials import fit_master_curves  # noqa: E402
+from afms_cli.workflows.compare_exp.run import load_compare  # noqa: E402
+from afms_cli.workflows.compare_exp.experiments import read_dma  # noqa: E402
+from afms_cli.workflows.compare_exp.calibration import predict  # noqa: E402
+from afms_cli.workflows.compare_exp.wlf import fit_master_curves  # noqa: E402
 
 REPEATS = 3
 CONFIGS = REPO / "configs"

@@ -21,8 +21,8 @@ from _machine import machine  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from afms_cli.solvers.steer import solve  # noqa: E402
-from afms_cli.steer import load_steer  # noqa: E402
+from afms_cli.workflows.steer.dynamics import solve  # noqa: E402
+from afms_cli.workflows.steer.run import load_steer  # noqa: E402
 
 REPEATS = 3
 

@@ -16,11 +16,11 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from afms_cli import api  # noqa: E402
-from afms_cli.cases.load import load_case  # noqa: E402
-from afms_cli.cases.models import Beam1DCase  # noqa: E402
+from afms_cli.inputs.expand import load_case
+from afms_cli.schema.common import Beam1DCase  # noqa: E402
 from afms_cli.physics import cantilever, propulsion, uniform  # noqa: E402
 from afms_cli.physics.acoustics import pressure_from_intensity  # noqa: E402
-from afms_cli.solvers import beam1d  # noqa: E402
+from afms_cli.models.beam1d import solve as beam1d  # noqa: E402
 
 CONFIGS = REPO / "configs"
 

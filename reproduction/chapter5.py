@@ -19,7 +19,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from afms_cli import api  # noqa: E402
-from afms_cli.solvers.compare_exp import fit_calibration  # noqa: E402
+from afms_cli.workflows.compare_exp.calibration import fit_calibration  # noqa: E402
 
 CONFIGS = REPO / "configs"
 #: Table 5-1 (thesis Sec 5.5): amplitude (um), FSI velocity, Kaynak et al.'s measured velocity (um/s).
@@ -40,9 +40,9 @@ def _bar2d_velocity(viscosity_Pa_s: float, amplitude_um: float, K: float) -> flo
 
     import yaml
 
-    from afms_cli.cases.bar2d import Bar2DCase
-    from afms_cli.cases.load import load_case
-    from afms_cli.solvers.compare_exp import predict
+    from afms_cli.models.bar2d.case import Bar2DCase
+    from afms_cli.inputs.expand import load_case
+    from afms_cli.workflows.compare_exp.calibration import predict
 
     raw = yaml.safe_load((CONFIGS / "swimmers" / "kaynak-bar2d.yaml").read_text())
     raw = copy.deepcopy(raw)

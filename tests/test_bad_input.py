@@ -194,7 +194,7 @@ def test_empty_files_unhashable_keys_and_unwritten_fifos_are_refused(tmp_path, a
 
 def test_a_pipe_with_a_writer_is_read(tmp_path):
     """`afms beam1d <(generate-case)`: a FIFO with a writer is read as a file (blocking reads)."""
-    from afms_cli.cases.reading import read_yaml
+    from afms_cli.inputs.files import read_yaml
 
     read_end, write_end = os.pipe()
     os.write(write_end, yaml.safe_dump(BEAM).encode())
@@ -207,9 +207,9 @@ def test_a_pipe_with_a_writer_is_read(tmp_path):
 
 def test_merge_keys_are_standard_yaml_and_accepted(tmp_path):
     """`<<: *anchor` merges a mapping; the case's own keys win; the case is the written-out one (same key)."""
-    from afms_cli.cases.load import load_case
-    from afms_cli.cases.models import Beam1DCase
-    from afms_cli.store import case_key
+    from afms_cli.inputs.expand import load_case
+    from afms_cli.schema.common import Beam1DCase
+    from afms_cli.engine.store import case_key
 
     text = """
 fluid: &water {viscosity: 1 Pa*s, density: 1000 kg/m^3}
@@ -243,7 +243,7 @@ def test_a_key_written_twice_is_refused_with_its_line(tmp_path, app):
 
 def test_a_regular_file_as_runs_is_refused_before_any_work(tmp_path, app, monkeypatch):
     """Item 2.2: found before the solve (which never runs), exit 2."""
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
     blocker = tmp_path / "runs-file"
     blocker.write_text("not a folder")
     for runs in (blocker, blocker / "below"):
@@ -258,7 +258,7 @@ def test_a_regular_file_as_runs_is_refused_before_any_work(tmp_path, app, monkey
 def test_a_read_only_runs_folder_is_refused_before_any_work(tmp_path, app, monkeypatch):
     if os.geteuid() == 0:
         pytest.skip("root writes into read-only folders (the read-only filesystem test covers root)")
-    never_solve(monkeypatch, "afms_cli.solvers.beam1d")
+    never_solve(monkeypatch, "afms_cli.models.beam1d.solve")
     runs = tmp_path / "runs"
     runs.mkdir()
     runs.chmod(0o555)
@@ -281,13 +281,13 @@ def test_a_read_only_filesystem_is_refused_before_any_work(tmp_path, app, monkey
         candidate.rmdir()
     if target is None:
         pytest.skip("no read-only filesystem here")
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
     result = invoke(app, "bar2d", write(tmp_path, BAR), "--runs", target)
     assert result.exit_code == 2 and "cannot write runs there" in result.stderr, result.output
 
 
 def test_a_sweep_to_an_unwritable_store_is_refused_before_any_point(tmp_path, app, monkeypatch):
-    never_solve(monkeypatch, "afms_cli.solvers.beam1d", "afms_cli.solvers.beam1d_block:solve_block")
+    never_solve(monkeypatch, "afms_cli.models.beam1d.solve", "afms_cli.models.beam1d.block:solve_block")
     blocker = tmp_path / "runs"
     blocker.write_text("")
     result = invoke(app, "sweep", write(tmp_path, SWEEP), "--runs", blocker, "--jobs", "1")
@@ -310,7 +310,7 @@ def test_a_case_file_that_is_not_utf8_is_refused(tmp_path, app, content):
 
 
 def test_a_byte_order_mark_is_accepted(tmp_path):
-    from afms_cli.cases.reading import read_yaml
+    from afms_cli.inputs.files import read_yaml
 
     path = tmp_path / "case.yaml"
     path.write_bytes(b"\xef\xbb\xbf" + yaml.safe_dump(BEAM).encode())
@@ -386,14 +386,14 @@ def test_an_implausible_viscosity_is_named(tmp_path, app):
 
 def test_plausibility_ranges_cover_every_quantity_kind_of_the_cases():
     """Every dimensional quantity kind used by a case model has a plausible range (or is deliberately free)."""
-    from afms_cli.cases import quantities
+    from afms_cli.schema import quantities
 
     free = {"heave coefficient K_u", "pitch coefficient K_theta", "magnetic field", "magnetic moment", "position",
             "turn rate (angle per period)", "number"}
     kinds = set()
-    from afms_cli.cases.bar2d import Bar2DCase
-    from afms_cli.cases.models import Beam1DCase, HeadCase
-    from afms_cli.cases.steer import SteerFile
+    from afms_cli.models.bar2d.case import Bar2DCase
+    from afms_cli.schema.common import Beam1DCase, HeadCase
+    from afms_cli.workflows.steer.case import SteerFile
 
     def walk(cls, seen):
         import typing
@@ -423,7 +423,7 @@ def test_plausibility_ranges_cover_every_quantity_kind_of_the_cases():
 
 def test_a_steering_schedule_that_drives_nothing_is_refused(tmp_path, app, monkeypatch):
     """Item 2.6: acoustic_force 0 uN throughout, and nothing else."""
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
     swimmer = copy.deepcopy(BAR)
     spec = {"swimmer": swimmer, "periods": 3,
             "schedule": [{"actuator": "acoustic_force", "periods": [0, 3], "value": "0 uN"},
@@ -435,7 +435,7 @@ def test_a_steering_schedule_that_drives_nothing_is_refused(tmp_path, app, monke
 
 def test_a_reversed_colour_range_is_refused_before_any_point(tmp_path, app, monkeypatch):
     """Item 2.7: refused when the file is read, not after the whole sweep."""
-    never_solve(monkeypatch, "afms_cli.solvers.beam1d", "afms_cli.solvers.beam1d_block:solve_block")
+    never_solve(monkeypatch, "afms_cli.models.beam1d.solve", "afms_cli.models.beam1d.block:solve_block")
     spec = {**SWEEP, "report": [{"kind": "contour", "x": "omega_ns", "y": "Sp", "value": "V_cs_1e6", "colour": "log",
                                  "colour_range": [10, 0.001]}]}
     refused(invoke(app, "sweep", write(tmp_path, spec), "--runs", tmp_path / "runs"),
@@ -475,7 +475,7 @@ def test_an_unreachable_dask_scheduler_is_bad_input(tmp_path, app):
 
 def test_a_beta_regression_of_cases_given_by_their_bending_stiffness_is_refused(tmp_path, app, monkeypatch):
     """beta = mu f / E has no E when a case gives E I (flagellum.bending_stiffness): refused before any solve."""
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
     base = copy.deepcopy(BAR)
     base["material"] = {"viscosity": "10 Pa*s"}
     base["flagellum"]["bending_stiffness"] = "5.76e-14 N*m^2"
@@ -518,7 +518,7 @@ NAVIGATION = {"waypoints": [["-300 um", "0 um"]], "acoustic_force": "4 uN", "arr
      "act on a magnet: give magnet"),
 ], ids=["magnetic without a magnet", "a commanded angle scheduled", "a field without a magnet"])
 def test_bad_navigation_is_refused(tmp_path, app, monkeypatch, spec, message):
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve:integrate")
     spec = {"swimmer": copy.deepcopy(BAR), "periods": 3, **spec}
     refused(invoke(app, "steer", write(tmp_path, spec), "--runs", tmp_path / "runs"), message, tmp_path / "runs")
 
@@ -575,7 +575,7 @@ def test_solver_steps_are_shown_only_with_verbose(tmp_path, app):
 
 def test_a_tethered_fit_base_is_refused(tmp_path, app, monkeypatch):
     """A held root does not swim: fitk fits K to free-swimming velocities (it failed after 8 solves before)."""
-    never_solve(monkeypatch, "afms_cli.solvers.bar2d", "afms_cli.solvers.bar2d:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
     base = copy.deepcopy(BAR)
     base["actuation"] = {"frequency": "1000 Hz", "head_motion": {"y0a": "20 um", "tethered": True}}
     (tmp_path / "fsi.csv").write_text("case,mu_Pa_s,V_ave_um_s\na,0.1,380\n")
@@ -606,7 +606,7 @@ def test_an_interrupted_joblib_map_closes_without_the_cancelled_warning():
     """Item 2.12: joblib warns 'N tasks ... have been cancelled' when its generator is closed early."""
     from joblib import Parallel, delayed
 
-    from afms_cli.runs import quietly_closed
+    from afms_cli.engine.pipeline import quietly_closed
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from afms_cli.cases.bar2d import Bar2DCase
+from afms_cli.models.bar2d.case import Bar2DCase
 from afms_cli.physics import bar_joint, bar_joint_full, crft
 from afms_cli.physics.drag import rft_drag_coefficients
-from afms_cli.solvers import bar2d
+from afms_cli.models.bar2d import solve as bar2d
 
 #: The Sec 4.2 uniform headless flagellum (Fig 4-2), with the thesis's second-moment convention.
 UNIFORM_HEADLESS = {
@@ -379,7 +379,7 @@ def test_dissipated_power_is_never_negative_and_balances_the_work_done():
 def test_bar_joint_velocity_converges_to_beam1d_massless_with_N():
     """Head heave prescribed (Eq 3.18), small amplitude, classical RFT: the bar-joint velocity tends to the
     1D massless beam's (Chapter 3), its error falling with the number of bars."""
-    from afms_cli.solvers.beam1d import solve_point as beam1d_point
+    from afms_cli.models.beam1d.solve import solve_point as beam1d_point
     from tests.conftest import validated
 
     beam = {

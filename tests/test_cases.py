@@ -4,8 +4,8 @@ import copy
 
 import pytest
 
-from afms_cli.cases.load import load_case
-from afms_cli.cases.models import Beam1DCase, HeadCase
+from afms_cli.inputs.expand import load_case
+from afms_cli.schema.common import Beam1DCase, HeadCase
 from afms_cli.errors import CaseError
 
 
@@ -84,7 +84,7 @@ def test_presets_expand_to_table_3_1(initial_case):
 
 def test_length_of_sec_3_7_from_the_presets():
     """xi0a / theta0a = K_u / (K_theta L) = 1 gives L = 115 um (Sec 3.7)."""
-    from afms_cli.cases.presets import HEAD_RESPONSE_PRESETS
+    from afms_cli.schema.presets import HEAD_RESPONSE_PRESETS
 
     K_u, K_theta, _, _ = HEAD_RESPONSE_PRESETS["droplet-phi90"]
     assert K_u / K_theta == pytest.approx(115.4e-6, rel=1e-3)  # 115.4 to its 4 digits (115.43 um)

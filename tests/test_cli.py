@@ -11,7 +11,7 @@ import yaml
 from typer.testing import CliRunner
 
 from afms_cli.cli import build_app
-from afms_cli.registry import SOLVERS
+from afms_cli.engine.registry import SOLVERS
 from tests.conftest import CONFIGS
 
 DESIGN_CARD_COMMANDS = ["head", "beam1d", "sweep", "fitk", "bar2d", "steer", "compare-exp"]

@@ -12,11 +12,11 @@ import pytest
 import yaml
 
 from afms_cli import api
-from afms_cli.cases.bar2d import Bar2DCase
-from afms_cli.cases.load import load_case
+from afms_cli.models.bar2d.case import Bar2DCase
+from afms_cli.inputs.expand import load_case
 from afms_cli.errors import CaseError, SolverError
 from afms_cli.physics import k_formulas
-from afms_cli.solvers import fitk
+from afms_cli.workflows.fitk import fit as fitk
 from tests.conftest import CONFIGS
 from tests.test_bar2d import UNIFORM_HEADLESS
 
@@ -33,7 +33,7 @@ COLUMNS = {"L_um": "flagellum.length", "f_Hz": "actuation.frequency", "Fa_uN": "
 
 
 def test_column_units():
-    from afms_cli.fsi import column_unit
+    from afms_cli.workflows.fitk.fsi import column_unit
 
     assert column_unit("V_ave_um_s") == ("V_ave", "um/s")
     assert column_unit("mu_Pa_s") == ("mu", "Pa*s")
@@ -300,7 +300,7 @@ def test_a_formula_outside_its_range_warns(tmp_path):
 
 
 def test_an_interrupted_fit_resumes_from_the_rows_it_finished(tmp_path, monkeypatch):
-    from afms_cli import fitk as runner
+    from afms_cli.workflows.fitk import run as runner
 
     rows = []
     for label, amplitude in (("first", "2.0"), ("second", "3.0")):

@@ -11,9 +11,9 @@ import pytest
 import yaml
 
 from afms_cli import api
-from afms_cli.cases.bar2d import Bar2DCase
-from afms_cli.cases.load import load_case
-from afms_cli.cases.models import Beam1DCase
+from afms_cli.models.bar2d.case import Bar2DCase
+from afms_cli.inputs.expand import load_case
+from afms_cli.schema.common import Beam1DCase
 from afms_cli.errors import CaseError
 from afms_cli.units import NORMALISED_DIGITS
 from tests.conftest import CONFIGS, SEC39_SWIMMER
@@ -34,7 +34,8 @@ def beam_case(tmp_path, frequency="100 Hz", **material):
 
 
 def master():
-    from afms_cli.cases.materials import MasterCurve, read_master_file
+    from afms_cli.schema.master_curve import MasterCurve
+    from afms_cli.inputs.references import read_master_file
 
     return MasterCurve.model_validate(read_master_file(MASTER))
 

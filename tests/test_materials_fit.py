@@ -17,7 +17,7 @@ from afms_cli.physics.viscoelastic import (
     reduced_log_frequency,
     wlf_log_shift,
 )
-from afms_cli.solvers.materials import MasterCurveFit, fit_master_curves, iet_factor
+from afms_cli.workflows.compare_exp.wlf import MasterCurveFit, fit_master_curves, iet_factor
 from tests.conftest import SEED
 
 #: Reference temperature of both resins, degC (Sec 5.2).

@@ -5,8 +5,8 @@ import copy
 import numpy as np
 import pytest
 
-from afms_cli.solvers import beam1d
-from afms_cli.solvers.peaks import locate_peaks
+from afms_cli.models.beam1d import solve as beam1d
+from afms_cli.models.beam1d.peaks import locate_peaks
 from tests.conftest import validated
 
 

@@ -25,7 +25,7 @@ import pytest
 import yaml
 
 from afms_cli import api
-from afms_cli.registry import SOLVERS
+from afms_cli.engine.registry import SOLVERS
 from tests.conftest import CONFIGS, INITIAL_SWIMMER, SEC39_SWIMMER, SEED
 from tests.test_compare_exp import synthetic_dma
 
@@ -284,8 +284,8 @@ def _bar2d_long_scan(tmp_path):
 
 def _truth(case: dict):
     """The bar2d solution the synthetic "FSI" rows are made of (solved directly: no run folder, no plots)."""
-    from afms_cli.cases.bar2d import Bar2DCase
-    from afms_cli.solvers.bar2d import solve_point
+    from afms_cli.models.bar2d.case import Bar2DCase
+    from afms_cli.models.bar2d.solve import solve_point
 
     return solve_point(Bar2DCase.model_validate(copy.deepcopy(case)))
 

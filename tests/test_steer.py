@@ -169,9 +169,11 @@ def test_a_pulse_of_torque_is_zero_after_its_segment(tmp_path):
 def test_the_jacobian_with_a_magnet_matches_finite_differences():
     import dataclasses
 
-    from afms_cli.cases.bar2d import Bar2DCase
-    from afms_cli.cases.steer import SteerFile
-    from afms_cli.solvers import bar2d, steer as steering_solver
+    from afms_cli.models.bar2d.case import Bar2DCase
+    from afms_cli.workflows.steer.case import SteerFile
+    from afms_cli.models.bar2d import solve as bar2d
+
+    from afms_cli.workflows.steer import dynamics as steering_solver
 
     spec = SteerFile.model_validate({"swimmer": "unused", "periods": 5, "magnet": {"moment": "2e-9 A*m^2", "axis": "20 deg"},
                                      "schedule": [*PUSH, {"actuator": "field_angle", "periods": [0, 5], "value": "70 deg"},

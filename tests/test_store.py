@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from afms_cli import runs as runs_module
-from afms_cli import store
+from afms_cli.engine import pipeline as runs_module
+from afms_cli.engine import store
 from afms_cli.errors import SolverError
 
 
@@ -47,7 +47,7 @@ def test_first_commit_wins_without_force(tmp_path):
 
 
 def test_solver_failure_writes_nothing_and_names_the_case(tmp_path, initial_case, monkeypatch):
-    from afms_cli.solvers import beam1d
+    from afms_cli.models.beam1d import solve as beam1d
 
     def broken(problem, method, basis, frequency):
         raise FloatingPointError("overflow in the modal solve")
@@ -61,7 +61,7 @@ def test_solver_failure_writes_nothing_and_names_the_case(tmp_path, initial_case
 
 
 def test_non_finite_results_are_refused(tmp_path, initial_case, monkeypatch):
-    from afms_cli.solvers import beam1d
+    from afms_cli.models.beam1d import solve as beam1d
 
     original = beam1d.response
 
@@ -77,8 +77,8 @@ def test_non_finite_results_are_refused(tmp_path, initial_case, monkeypatch):
 
 
 def _key(raw):
-    from afms_cli.cases.load import load_case
-    from afms_cli.cases.models import Beam1DCase
+    from afms_cli.inputs.expand import load_case
+    from afms_cli.schema.common import Beam1DCase
 
     return store.case_key("beam1d", load_case(raw, Beam1DCase).identity())
 

@@ -173,7 +173,7 @@ def test_two_processes_at_once_leave_one_consistent_result(tmp_path):
 
 
 def test_interrupted_sweep_keeps_its_chunks_and_resumes(tmp_path, monkeypatch):
-    import afms_cli.sweep as sweep_module
+    import afms_cli.workflows.sweep.run as sweep_module
 
     original, calls = sweep_module._point_task, {"n": 0}
 
@@ -205,7 +205,7 @@ def test_parallel_run_equals_serial_run(tmp_path):
 
 
 def test_a_failed_point_is_recorded_and_the_sweep_goes_on(tmp_path, monkeypatch):
-    import afms_cli.solvers.beam1d as beam1d
+    import afms_cli.models.beam1d.solve as beam1d
 
     original = beam1d.solve_point
 
@@ -229,7 +229,7 @@ def test_a_failed_point_is_recorded_and_the_sweep_goes_on(tmp_path, monkeypatch)
 
 
 def test_a_failing_block_is_redone_point_by_point(tmp_path, monkeypatch):
-    import afms_cli.solvers.beam1d_block as block
+    import afms_cli.models.beam1d.block as block
 
     def broken(plan, columns):
         raise MemoryError("simulated")
@@ -378,7 +378,7 @@ def test_optimisation_is_seeded_and_reports_its_history(tmp_path):
 
 
 def test_interrupted_optimisation_resumes_to_the_same_optimum(tmp_path, monkeypatch):
-    import afms_cli.sweep as sweep_module
+    import afms_cli.workflows.sweep.run as sweep_module
 
     reference = api.sweep(optimisation(), runs_root=tmp_path / "reference", jobs=1)
     original, calls = sweep_module._point_task, {"n": 0}
@@ -443,7 +443,7 @@ def test_a_head_case_sweeps_through_its_point_route(tmp_path):
 
 
 def test_band_reduction_interpolates_its_edges():
-    from afms_cli.sweep_report import widest_bands
+    from afms_cli.workflows.sweep.report import widest_bands
 
     x = np.linspace(0, 10, 101)
     frame = pd.DataFrame({"x": np.tile(x, 2), "line": np.repeat([1.0, 2.0], x.size),
@@ -458,7 +458,7 @@ def test_band_reduction_interpolates_its_edges():
 def test_band_reduction_takes_the_largest_value_over_the_other_axes():
     """Regression test for issue #14's plot review: with a third axis the rows of every value of it were
     sorted into one run along x, so a band reported 292-306 where the plotted maxima were above from 290."""
-    from afms_cli.sweep_report import widest_bands
+    from afms_cli.workflows.sweep.report import widest_bands
 
     x = np.linspace(280, 320, 41)
     low = 1 - ((x - 300) / 10) ** 2  # above 0 on 290-310
@@ -469,7 +469,7 @@ def test_band_reduction_takes_the_largest_value_over_the_other_axes():
 
 
 def test_power_law_fit_recovers_the_exponent():
-    from afms_cli.sweep_report import maximum
+    from afms_cli.workflows.sweep.report import maximum
 
     gamma = np.geomspace(1e-3, 1e-2, 7)
     rows = [{"g": g, "n": n, "s": s, "v": (1 + 0.1 * n) * 0.02 / g * np.exp(-s)} for g in gamma
@@ -520,7 +520,7 @@ def test_a_maximum_report_along_a_text_axis_is_bad_input(tmp_path):
 
 
 def test_an_optimisation_whose_first_population_all_fails_stops_at_once(tmp_path, monkeypatch):
-    import afms_cli.solvers.beam1d as beam1d
+    import afms_cli.models.beam1d.solve as beam1d
 
     def broken(case, progress=lambda m: None):
         raise SolverError("simulated failure [S_p=...]")
@@ -535,9 +535,9 @@ def test_an_optimisation_whose_first_population_all_fails_stops_at_once(tmp_path
 def test_chunks_cut_under_another_plan_are_recomputed(tmp_path):
     reference = table_of(api.sweep(point_sweep(), runs_root=tmp_path / "reference", jobs=1))
     runs = tmp_path / "runs"
-    import afms_cli.sweep as sweep_module
-    from afms_cli.cases.sweep import load_sweep
-    from afms_cli.store import case_key
+    import afms_cli.workflows.sweep.run as sweep_module
+    from afms_cli.workflows.sweep.case import load_sweep
+    from afms_cli.engine.store import case_key
 
     loaded = load_sweep(point_sweep(), sweep_module._case_model, sweep_module._ignored_sections)
     partial = runs / "sweep" / f".partial-{case_key('sweep', loaded.identity())}"

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from afms_cli.physics import cantilever, cauchy_euler, galerkin, propulsion
-from afms_cli.solvers import beam1d
+from afms_cli.models.beam1d import solve as beam1d
 from tests.conftest import validated
 
 

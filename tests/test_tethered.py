@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 import yaml
 
-from afms_cli.cases.bar2d import Bar2DCase, Bar2DCommandCase
-from afms_cli.cases.load import load_case
+from afms_cli.models.bar2d.case import Bar2DCase, Bar2DCommandCase
+from afms_cli.inputs.expand import load_case
 from afms_cli.errors import CaseError
 from afms_cli.physics import bar_joint
-from afms_cli.solvers import bar2d
+from afms_cli.models.bar2d import solve as bar2d
 from tests.conftest import CONFIGS, invoke
 
 # --- the tethered heaved filament: Sp = 2, c_par / c_perp = 1/2, clamped angle -----------------------------

@@ -4,7 +4,7 @@ import copy
 
 import pytest
 
-from afms_cli.solvers import beam1d
+from afms_cli.models.beam1d import solve as beam1d
 from tests.conftest import validated
 
 #: Cost allowed for 20 periods of the damped Sec 3.9 swimmer with 16 modes (BDF, rtol 1e-8, constant

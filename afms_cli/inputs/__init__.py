@@ -1,0 +1,1 @@
+"""Reading and expanding input files (YAML, references, scans and series); no solving."""

@@ -1,0 +1,1 @@
+"""Commands that run many model solves from one file (sweep, fitk, steer, compare-exp)."""

@@ -1,0 +1,1 @@
+"""afms compare-exp: materials (DMA/WLF) and experiments against the models (Chapter 5)."""

@@ -1,0 +1,385 @@
+"""`afms fitk`: the CRFT factor K that makes the bar-joint model reproduce an FSI result (Sec 4.6-4.7).
+
+Each evaluation of V_CRFT(K) is one bar2d solve (solvers.bar2d, in its Appendix C units; with
+`target_y0a` the head force is re-solved for the amplitude at every K, warm-started from the last K's
+force). The K of one FSI case is the root of g(K) = V_CRFT(K) / V_FSI - 1: a bracket is found by stepping
+out from K_start towards decreasing |g| (doubling the step) unless one is given, then scipy's brentq
+narrows it, stopping as soon as |g| < v_rtol. V is measured over the same window of periods as the FSI
+value (the case's last `velocity_periods`, or the fit file's `velocity_periods` for a time series).
+A shared K minimises sum g_i^2 over the rows (scipy's bounded minimize_scalar between the rows' own Ks).
+The direct-K method (Sec 4.6) gives each bar the K of a formula at its slenderness alpha_i = W_yi / L.
+Regressions of K on alpha, lambda or beta (Table 4-1) are scipy's curve_fit, with standard errors from
+its covariance and R^2. Everything here takes validated cases and arrays; files are the runner's
+(afms_cli.workflows.fitk.run).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from afms_cli.models.bar2d.case import Bar2DCase
+from afms_cli.workflows.fitk.case import K_LIMITS
+from afms_cli.schema.k_formula import FORM_COEFFICIENTS, KFormula
+from afms_cli.errors import SolverError
+from afms_cli.physics import k_formulas
+from afms_cli.models.bar2d import solve as bar2d
+
+#: The head amplitude is solved to v_rtol / AMPLITUDE_MARGIN (V ~ y0a^2 doubles its error).
+AMPLITUDE_MARGIN = 4.0
+#: First step of a bracket search: max(MIN_STEP, STEP_FRACTION |K_start|).
+MIN_STEP, STEP_FRACTION = 0.5, 0.25
+
+
+def _quiet(message: str) -> None:
+    return None
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """One bar2d solve at one K."""
+
+    K: float  # NaN for a per-bar K (direct-K)
+    V: float  # m/s over the compared window
+    y0a: float  # m
+    F_a: float  # N
+    integrations: int
+    stage: str  # 'search', 'shared', 'scan', 'direct', 'rft'
+
+
+@dataclass
+class VelocityOfK:
+    """V_CRFT(K) of one case over a window of periods, with every solve kept.
+
+    Parameters
+    ----------
+    case : Bar2DCase
+        drag.model must be crft.
+    window : (float, float)
+        [start, stop] in actuation periods (inside [0, numerics.periods]).
+    """
+
+    case: Bar2DCase
+    window: tuple[float, float]
+    v_rtol: float | None = None
+    evaluations: list[Evaluation] = field(default_factory=list)
+    runs: dict = field(default_factory=dict)
+    scale: float = 1.0
+    scales: dict = field(default_factory=dict)
+
+    def _predicted_scale(self, K: float) -> float:
+        """The head-force scale for K, interpolated in log(scale) from the two nearest Ks solved (else the last)."""
+        if len(self.scales) < 2:
+            return self.scale
+        (K1, s1), (K2, s2) = sorted(self.scales.items(), key=lambda item: abs(item[0] - K))[:2]
+        log_scale = math.log(s1) + (math.log(s2) - math.log(s1)) * (K - K1) / (K2 - K1)
+        return math.exp(float(np.clip(log_scale, math.log(s1) - 1.0, math.log(s1) + 1.0)))  # never a wild guess
+
+    def case_with(self, K) -> Bar2DCase:
+        """The case with drag K replaced (a number, or one per bar).
+
+        With v_rtol, the head amplitude is solved to v_rtol / 4 at most: V ~ y0a^2 (Sec 3.9), so an
+        amplitude error e moves V by 2e.
+        """
+        drag = self.case.drag.model_copy(update={"K": K})
+        update = {"drag": drag}
+        if self.v_rtol is not None and self.case.numerics.target_rtol > self.v_rtol / AMPLITUDE_MARGIN:
+            update["numerics"] = self.case.numerics.model_copy(update={"target_rtol": self.v_rtol / AMPLITUDE_MARGIN})
+        return self.case.model_copy(update=update)
+
+    def __call__(self, K, stage: str = "search") -> float:
+        """V in m/s at K (a float, or a per-bar array for direct-K)."""
+        key = float(K) if np.ndim(K) == 0 else tuple(float(k) for k in K)
+        if key in self.runs:
+            return self.runs[key][1]
+        case = self.case_with(key if isinstance(key, float) else list(key))
+        with bar2d.naming_the_case("fitk", bar2d.describe(case), case):
+            model = bar2d.build_model(case)
+            if case.actuation.target_y0a is not None:
+                run, motion, integrations = self._amplitude(model, case, key)
+                self.scale = run.harmonic_scale
+                if isinstance(key, float):
+                    self.scales[key] = run.harmonic_scale
+            else:
+                run = bar2d.integrate(model, case)
+                motion, integrations = bar2d.measure(model, case, run), 1
+            V = window_speed(model, run, self.window)
+            F_a = bar2d.force_amplitude(model, case, run)
+        if not (math.isfinite(V) and V >= 0):
+            raise SolverError(f"fitk: V_CRFT is not finite at K = {key} [{bar2d.describe(case)}]")
+        self.runs[key] = (run, V, model, motion, case)
+        self.evaluations.append(Evaluation(key if isinstance(key, float) else math.nan, V, motion.y0a, F_a,
+                                           integrations, stage))
+        return V
+
+    def _amplitude(self, model, case: Bar2DCase, key):
+        """bar2d's amplitude solve, from the scale interpolated in K, then (if that fails) from the last
+        scale and from the case's own force: a far first guess can miss a response that jumps."""
+        guesses = [self._predicted_scale(key) if isinstance(key, float) else self.scale, self.scale, 1.0]
+        tried, integrations = [], 0
+        for guess in guesses:
+            if any(abs(guess / other - 1.0) < 1e-9 for other in tried):
+                continue
+            tried.append(guess)
+            try:
+                run, motion, used = bar2d.solve_amplitude(model, case, _quiet, initial_scale=guess)
+                return run, motion, integrations + used
+            except SolverError as error:
+                integrations += getattr(error, "integrations", 0)
+                failure = error
+        raise failure
+
+    @property
+    def integrations(self) -> int:
+        return sum(e.integrations for e in self.evaluations)
+
+    def head_path(self, K: float) -> tuple[np.ndarray, np.ndarray]:
+        """(t in s, head position in m, shape (S, 2)) of the solve at K."""
+        run, _, model, _, _ = self.runs[float(K)]
+        return run.t / model.scales.frequency, run.q[:, :2] * model.scales.length
+
+    def warnings(self, K: float) -> list:
+        """bar2d's validity warnings of the solve at K (ValidityWarning list)."""
+        run, _, model, motion, case = self.runs[float(K)]
+        return bar2d.validity(case, model, run, motion)
+
+
+def window_speed(model: bar2d.Model, run: bar2d.Integration, window: tuple[float, float]) -> float:
+    """The head's average speed (m/s) between two times in periods (Sec 4.5's V_ave)."""
+    l, f = model.scales.length, model.scales.frequency
+    speed, _ = k_formulas.window_velocity(run.t, run.q[:, 0] * l, run.q[:, 1] * l, *window)
+    return speed * f
+
+
+@dataclass(frozen=True)
+class FitOutcome:
+    """A fitted K and how it was found."""
+
+    K: float
+    V: float  # m/s
+    rel_error: float  # V / V_FSI - 1
+    solves: int
+    bracket: tuple[float, float] | None
+    converged: bool
+    message: str
+
+
+class _Reached(Exception):
+    """Raised inside brentq when |g| is within tolerance (stops it early)."""
+
+    def __init__(self, K: float):
+        self.K = K
+
+
+def fit_K(curve: VelocityOfK, V_target: float, K_start: float, v_rtol: float, max_solves: int,
+          bracket: tuple[float, float] | None = None) -> FitOutcome:
+    """The K with |V_CRFT(K) / V_target - 1| < v_rtol (bracket, then brentq).
+
+    Parameters
+    ----------
+    curve : VelocityOfK
+    V_target : float, m/s
+    K_start : float
+    v_rtol : float
+    max_solves : int
+        Most V_CRFT evaluations (bar2d solves) for this K.
+    bracket : (float, float), optional
+        Given bracket; without one it is found by stepping out from K_start.
+
+    Raises
+    ------
+    SolverError
+        If no bracket is found within K_LIMITS and max_solves (naming the Ks tried and their V).
+    """
+    from scipy.optimize import brentq
+
+    first = len(curve.evaluations)
+
+    def used() -> int:
+        return len(curve.evaluations) - first
+
+    def g(K: float) -> float:
+        if used() >= max_solves and float(K) not in curve.runs:
+            raise SolverError(f"fitk: no K within {max_solves} solves ({_tried(curve, first, V_target)})")
+        value = curve(K) / V_target - 1.0
+        if abs(value) < v_rtol:
+            raise _Reached(K)
+        return value
+
+    def outcome(K: float, found: tuple | None, converged: bool, message: str) -> FitOutcome:
+        V = curve(K)
+        return FitOutcome(float(K), V, V / V_target - 1.0, used(), found, converged, message)
+
+    low = high = None
+    try:
+        if bracket is not None:
+            low, high = bracket
+            g_low, g_high = g(low), g(high)
+            if g_low * g_high > 0:
+                raise SolverError(f"fitk: V_CRFT - V_FSI has one sign over the bracket [{low:g}, {high:g}] "
+                                  f"({_tried(curve, first, V_target)}); widen it or check the case")
+        else:
+            low, high, g_low, g_high = _find_bracket(g, K_start)
+            if g_low * g_high > 0:
+                raise SolverError(f"fitk: no K in [{K_LIMITS[0]:g}, {K_LIMITS[1]:g}] brings V_CRFT to "
+                                  f"V_FSI = {V_target * 1e6:.6g} um/s ({_tried(curve, first, V_target)})")
+        # K to v_rtol / 10 (V moves by about as much as K, in relative terms, near the root)
+        K = brentq(g, low, high, xtol=v_rtol / 10, rtol=max(v_rtol / 10, 4 * np.finfo(float).eps), maxiter=max_solves)
+        V = curve(K)
+        return outcome(K, (low, high), False,
+                       f"K converged (to {v_rtol / 10:g}) with |V_CRFT / V_FSI - 1| = {abs(V / V_target - 1):.2g} "
+                       f"above v_rtol {v_rtol:g}: V_CRFT(K) is only as smooth as the integration "
+                       "(numerics.rtol); loosen v_rtol or tighten numerics.rtol")
+    except _Reached as reached:
+        found = (low, high) if high is not None else None
+        return outcome(reached.K, found, True, f"|V_CRFT / V_FSI - 1| < {v_rtol:g}")
+
+
+def _find_bracket(g: Callable[[float], float], K_start: float):
+    """Step out from K_start towards decreasing |g|, doubling the step, until g changes sign."""
+    step = max(MIN_STEP, STEP_FRACTION * abs(K_start))
+    K0, g0 = K_start, g(K_start)
+    K1 = min(K_start + step, K_LIMITS[1])
+    g1 = g(K1)
+    if g0 * g1 <= 0:
+        return min(K0, K1), max(K0, K1), (g0 if K0 < K1 else g1), (g1 if K0 < K1 else g0)
+    direction = 1.0 if abs(g1) < abs(g0) else -1.0
+    last_K, last_g = (K1, g1) if direction > 0 else (K0, g0)
+    while True:
+        step *= 2.0
+        K = float(np.clip(last_K + direction * step, *K_LIMITS))
+        if K == last_K:
+            return last_K, last_K, last_g, last_g  # at a limit: no sign change
+        value = g(K)
+        if value * last_g <= 0:
+            pair = sorted([(last_K, last_g), (K, value)])
+            return pair[0][0], pair[1][0], pair[0][1], pair[1][1]
+        last_K, last_g = K, value
+
+
+def _tried(curve: VelocityOfK, first: int, V_target: float) -> str:
+    tried = [e for e in curve.evaluations[first:] if math.isfinite(e.K)]
+    shown = ", ".join(f"V({e.K:.4g}) = {e.V * 1e6:.4g}" for e in sorted(tried, key=lambda e: e.K)[:8])
+    return f"V_FSI = {V_target * 1e6:.6g} um/s; tried {shown} um/s"
+
+
+def fit_shared(curves: list[VelocityOfK], targets: list[float], own: list[float], v_rtol: float,
+               max_solves: int) -> FitOutcome:
+    """One K for several cases: least squares of V_i / V_FSI,i - 1 between the cases' own Ks.
+
+    Parameters
+    ----------
+    curves, targets : one per case (targets in m/s)
+    own : list of float
+        Each case's own fitted K (the shared K lies between the smallest and the largest when every
+        V_i(K) is monotone in the same sense).
+    """
+    from scipy.optimize import minimize_scalar
+
+    low, high = min(own), max(own)
+    solves = sum(len(c.evaluations) for c in curves)
+
+    def cost(K: float) -> float:
+        return float(sum((curve(K, "shared") / target - 1.0) ** 2 for curve, target in zip(curves, targets)))
+
+    if high - low <= 1e-12 * max(1.0, abs(high)):
+        K = low
+        message = "the cases' own Ks coincide"
+    else:
+        result = minimize_scalar(cost, bounds=(low, high), method="bounded",
+                                 options={"xatol": v_rtol * max(abs(low), abs(high), 1.0), "maxiter": max_solves})
+        K, message = float(result.x), str(result.message)
+    rms = math.sqrt(cost(K) / len(curves))
+    solves = sum(len(c.evaluations) for c in curves) - solves
+    V = curves[0](K, "shared")
+    return FitOutcome(K, V, rms, solves, (low, high), True, f"shared K, rms relative V error {rms:.3g} ({message})")
+
+
+def direct_K(case: Bar2DCase, formula: KFormula) -> np.ndarray:
+    """Each bar's K from a formula at its own slenderness (Sec 4.6's direct-K method), shape (N,)."""
+    raw = case.model_dump(mode="json", exclude_none=True)
+    raw["drag"]["K"] = formula.model_dump(mode="json", exclude_none=True)
+    model_case = Bar2DCase.model_validate(raw)  # re-validated: a formula of the other convention is refused
+    return bar2d.build_model(model_case).K
+
+
+def bar_alphas(case: Bar2DCase) -> np.ndarray:
+    """alpha_i = W_yi / L of each bar (Eq 4.39 widths), shape (N,)."""
+    fl = case.flagellum
+    return k_formulas.bar_slenderness(bar2d.crft.bar_widths(fl.width, fl.taper, fl.taper_power, case.numerics.bars),
+                                      fl.length)
+
+
+def regressor(case: Bar2DCase, x: str, scale: float) -> float | None:
+    """alpha = W_y0 / L, lambda (taper) or beta = mu f / E of a case, divided by scale (Table 4-1).
+
+    None for beta when the case gives its bending stiffness E I instead of E (beta has no E then).
+    """
+    if x == "alpha":
+        value = case.flagellum.width / case.flagellum.length
+    elif x == "lambda":
+        value = case.flagellum.taper
+    elif case.material.youngs_modulus is None:
+        return None
+    else:
+        value = case.fluid.viscosity * case.actuation.frequency / case.material.youngs_modulus
+    return value / scale
+
+
+@dataclass(frozen=True)
+class RegressionResult:
+    """A fitted Table 4-1 formula."""
+
+    coefficients: dict
+    uncertainty: dict
+    r_squared: float
+    points: int
+    x_range: tuple[float, float]
+
+
+def regress(form: str, x, K) -> RegressionResult:
+    """Fit K = form(x) by least squares (scipy.optimize.curve_fit).
+
+    Parameters
+    ----------
+    form : {'linear', 'rational'}
+    x, K : ndarray, shape (n,)
+        n must be at least the number of coefficients; with exactly that many the formula interpolates
+        and the uncertainties are None.
+
+    Raises
+    ------
+    SolverError
+        Too few points, or a fit that does not converge.
+    """
+    import warnings
+
+    from scipy.optimize import OptimizeWarning, curve_fit
+
+    x, K = np.asarray(x, float), np.asarray(K, float)
+    names = FORM_COEFFICIENTS[form]
+    if x.size < len(names):
+        raise SolverError(f"fitk: a {form} regression needs at least {len(names)} K values, got {x.size}")
+    if np.ptp(x) == 0:
+        raise SolverError(f"fitk: every K value has the same regressor ({x[0]:.6g}); nothing to regress on")
+    start = k_formulas.initial_coefficients(form, x, K)
+
+    def model(values, *coefficients):
+        return k_formulas.evaluate_form(form, values, *coefficients)
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", OptimizeWarning)
+            popt, pcov = curve_fit(model, x, K, p0=start, maxfev=20000)
+    except RuntimeError as error:
+        raise SolverError(f"fitk: the {form} regression did not converge ({error})") from None
+    errors = np.sqrt(np.diag(pcov)) if x.size > len(names) else np.full(len(names), np.inf)
+    predicted = model(x, *popt)
+    return RegressionResult(
+        coefficients={name: float(value) for name, value in zip(names, popt)},
+        uncertainty={name: (float(e) if np.isfinite(e) else None) for name, e in zip(names, errors)},
+        r_squared=k_formulas.r_squared(K, predicted), points=int(x.size),
+        x_range=(float(x.min()), float(x.max())))

@@ -1,0 +1,1 @@
+"""afms steer: acoustic and magneto-acoustic steering (Sec 4.8)."""

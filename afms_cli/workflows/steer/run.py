@@ -1,0 +1,124 @@
+"""Running a steering file end to end: `afms steer` (Sec 4.8).
+
+Loading reads the steering file (cases.steer) and its swimmer (a bar2d case file, relative to the
+steering file, or a mapping; K formulas are resolved as for bar2d). The swimmer's own head force,
+torque, target_y0a and head_motion are dropped: the steering drives it. The run key covers the
+normalised steering file with the swimmer's normalised case in place of its path. The run folder
+(written atomically) holds steer.yaml, trajectory.parquet, periods.parquet, frames.parquet,
+waypoints.parquet (navigation), summary.json and the plots.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from afms_cli.errors import AfmsError, CaseError, SolverError
+from afms_cli.engine.pipeline import RunResult, quiet, stored_run, summary_header, write_run
+from afms_cli.engine.store import RunStore, case_key
+
+#: Actuation keys of the swimmer case that the steering replaces.
+REPLACED = ("force_x", "force_y", "torque", "target_y0a", "head_motion")
+
+
+@dataclass(frozen=True)
+class LoadedSteer:
+    spec: object  # cases.steer.SteerFile
+    swimmer: object  # cases.bar2d.Bar2DCase
+    identity: dict
+
+
+def load_steer(source: str | Path | dict) -> LoadedSteer:
+    """Validate a steering file and its swimmer (CaseError: one line per problem, naming the field)."""
+    from pydantic import ValidationError
+
+    from afms_cli.models.bar2d.case import Bar2DCase
+    from afms_cli.inputs.validation import (
+        validate,
+        another_commands_case,
+        command_of_case,
+        format_validation_error,
+        under,
+    )
+    from afms_cli.inputs.references import read_one_case
+    from afms_cli.inputs.files import read_yaml
+    from afms_cli.workflows.steer.case import SteerFile
+    from afms_cli.engine.registry import case_models
+
+    origin = None if isinstance(source, dict) else str(source)
+    raw = copy.deepcopy(source) if isinstance(source, dict) else read_yaml(source, "steering file")
+    folder = Path(source).parent if origin is not None else Path.cwd()
+    try:
+        try:
+            spec = SteerFile.model_validate(raw)
+        except ValidationError as error:
+            raise CaseError(format_validation_error(error, model_cls=SteerFile)) from None
+        swimmer_raw = read_one_case(spec.swimmer, folder, "swimmer", "the swimmer is one bar2d case")
+        given = copy.deepcopy(swimmer_raw)  # as written, before the steering replaces its actuation
+
+        def another_command() -> None:
+            other = command_of_case(given, case_models(), exclude=Bar2DCase)
+            if other is not None:
+                raise CaseError(under("swimmer", another_commands_case(other, "bar2d")))
+
+        actuation = swimmer_raw.get("actuation")
+        if not isinstance(actuation, dict) or "frequency" not in actuation:
+            another_command()
+            raise CaseError("swimmer.actuation.frequency: missing (the acoustic frequency)")
+        swimmer_raw["actuation"] = {key: value for key, value in actuation.items() if key not in REPLACED}
+        if spec.flow is not None:
+            swimmer_raw["flow"] = copy.deepcopy(spec.flow)
+        if spec.initial is not None:
+            swimmer_raw["initial"] = copy.deepcopy(spec.initial)
+        if spec.numerics:
+            swimmer_raw["numerics"] = {**(swimmer_raw.get("numerics") or {}), **spec.numerics}
+        try:
+            swimmer = validate(swimmer_raw, Bar2DCase, "")
+        except CaseError as error:
+            another_command()
+            raise CaseError([under("swimmer", problem) for problem in error.problems]) from None
+        if swimmer.numerics.formulation == "full":
+            raise CaseError("swimmer.numerics.formulation: steer runs the reduced formulation (the magnet's torque "
+                            "is added there); remove formulation: full")
+    except CaseError as error:
+        raise CaseError(error.problems, source=origin) from None
+    from afms_cli.workflows.steer.dynamics import swimmer_case
+
+    # flow, initial and numerics are in the swimmer's normalised case (its periods set by the steering)
+    identity = spec.model_dump(mode="json", exclude_none=True, exclude={"title", "flow", "initial", "numerics"})
+    identity["swimmer"] = swimmer_case(spec, swimmer).model_dump(mode="json", exclude_none=True)
+    return LoadedSteer(spec, swimmer, identity)
+
+
+def run_steer(source: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
+              progress: Callable[[str], None] | None = None) -> RunResult:
+    """Run a steering file, or answer it from the run store.
+
+    Raises
+    ------
+    CaseError
+        Bad steering file (nothing is written).
+    SolverError
+        A failed integration, naming the swimmer's parameters (nothing is written).
+    """
+    from afms_cli.workflows.steer.dynamics import solve
+
+    progress = progress or quiet
+    loaded = load_steer(source)
+    key = case_key("steer", loaded.identity)
+    store = RunStore(runs_root)
+    if (stored := stored_run(store, "steer", key, force)) is not None:
+        return stored
+    store.require_writable("steer")
+    try:
+        result = solve(loaded.spec, loaded.swimmer, progress)
+    except AfmsError:
+        raise
+    except Exception as error:  # numerical failure: name the case
+        raise SolverError(f"afms steer failed: {type(error).__name__}: {error}") from error
+    summary = {**summary_header("steer", key, source), "warnings": [dict(w.as_dict(), points=1) for w in result.warnings],
+               "tables": sorted(result.tables), "result": result.summary}
+    normalised = {"title": loaded.spec.title, **loaded.identity}
+    return write_run(store, "steer", key, normalised, result.tables, summary, progress, force, case_file="steer.yaml")

@@ -1,0 +1,1 @@
+"""afms sweep: parameter sweeps, maps and design optimisation over any point model."""
