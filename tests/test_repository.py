@@ -67,6 +67,16 @@ def test_every_swimmer_case_validates():
         assert load_case(CONFIGS / "swimmers" / f"{name}.yaml", entry.load("case_model")).points
 
 
+def imports_of(path):
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            yield from (alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            yield node.module
+            yield from (f"{node.module}.{alias.name}" for alias in node.names)
+
+
 def test_the_code_digest_covers_every_module_that_computes_results():
     """Regression test for issue #7's review: compare_exp.py was missing, so a changed IET anchor was answered
     from the run store. Every runner, and every module a runner reads its inputs with, is in the digest."""
