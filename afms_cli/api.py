@@ -8,8 +8,9 @@ Example
 >>> run.table("response").plot(x="f_Hz", y="v_um_s")
 
 Each function validates the case, answers it from the run store if it is there (run.cached is then
-True) or solves it and writes its run folder, and returns a runs.RunResult. Errors are raised as
+True) or solves it and writes its run folder, and returns an engine.pipeline.RunResult. Errors are raised as
 afms_cli.errors.CaseError (bad input) and SolverError (a failed solve); nothing is written then.
+Every function is engine.pipeline.execute with the command's name.
 """
 
 from __future__ import annotations
@@ -17,19 +18,19 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable
 
-from afms_cli.engine.pipeline import RunResult, run
+from afms_cli.engine.pipeline import RunResult, execute
 
 
 def head(case: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
          progress: Callable[[str], None] | None = None) -> RunResult:
     """Head heave and pitch amplitudes from the acoustic drive (Sec 3.2, Eq 3.1-3.3)."""
-    return run("head", case, runs_root=runs_root, force=force, progress=progress)
+    return execute("head", case, runs_root=runs_root, force=force, progress=progress)
 
 
 def beam1d(case: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
            progress: Callable[[str], None] | None = None) -> RunResult:
     """The 1D beam swimmer of Chapter 3: velocity, motility, resonances, profile, transient."""
-    return run("beam1d", case, runs_root=runs_root, force=force, progress=progress)
+    return execute("beam1d", case, runs_root=runs_root, force=force, progress=progress)
 
 
 def bar2d(case: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
@@ -39,7 +40,7 @@ def bar2d(case: str | Path | dict, *, runs_root: str | Path = "runs", force: boo
     run.result holds 'V_ave_um_s', 'y0a_um', 'F_a_N', 'heading_deg', 'periods', 'nfev', ...; run.table
     reads 'trajectory', 'periods', 'centreline' and 'bars'.
     """
-    return run("bar2d", case, runs_root=runs_root, force=force, progress=progress)
+    return execute("bar2d", case, runs_root=runs_root, force=force, progress=progress)
 
 
 def fitk(fit_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
@@ -50,9 +51,7 @@ def fitk(fit_file: str | Path | dict, *, runs_root: str | Path = "runs", force: 
     'regression' and, for mode shared, 'shared'; run.table reads 'fits', 'evaluations', 'trajectories',
     'regression'; run.run_dir / 'regression.yaml' is a K-formula file for `drag.K: {from: ...}`.
     """
-    from afms_cli.workflows.fitk.run import run_fitk
-
-    return run_fitk(fit_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
+    return execute("fitk", fit_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
 
 
 def compare_exp(compare_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
@@ -64,9 +63,7 @@ def compare_exp(compare_file: str | Path | dict, *, runs_root: str | Path = "run
     run.table reads 'predictions', 'curves', 'calibration', 'master_curve', 'dma_points', 'shift_factors';
     run.run_dir / 'master.yaml' is a master-curve file for `material: {from: ..., at: actuation}`.
     """
-    from afms_cli.workflows.compare_exp.run import run_compare_exp
-
-    return run_compare_exp(compare_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
+    return execute("compare-exp", compare_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
 
 
 def steer(steer_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
@@ -76,20 +73,23 @@ def steer(steer_file: str | Path | dict, *, runs_root: str | Path = "runs", forc
     run.result holds 'final_heading_deg', 'path_length_um' and, for navigation, 'waypoints_reached',
     'max_cross_track_um'; run.table reads 'trajectory', 'periods', 'frames', 'waypoints'.
     """
-    from afms_cli.workflows.steer.run import run_steer
-
-    return run_steer(steer_file, runs_root=runs_root, force=force, progress=progress)
+    return execute("steer", steer_file, runs_root=runs_root, force=force, progress=progress)
 
 
 def sweep(sweep_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
           backend: str = "loky", scheduler: str | None = None,
           progress: Callable[[str], None] | None = None) -> RunResult:
-    """A sweep or an optimisation over any built solver; resumes an interrupted one (see afms_cli.workflows.sweep.run).
+    """A sweep or an optimisation over any built solver; resumes an interrupted one (see afms_cli.workflows.sweep).
 
     run.result holds 'points', 'points_computed', 'points_cached', 'points_failed', 'table' (the Parquet
     file, a row per point) and, for an optimisation, 'optimum'; run.table('sweep') reads the table.
     """
-    from afms_cli.workflows.sweep.run import Execution, run_sweep
+    return execute("sweep", sweep_file, runs_root=runs_root, force=force, jobs=jobs, backend=backend,
+                   scheduler=scheduler, progress=progress)
 
-    return run_sweep(sweep_file, runs_root=runs_root, force=force,
-                     execution=Execution(jobs=jobs, backend=backend, scheduler=scheduler), progress=progress)
+
+def plot(run_dir: str | Path) -> RunResult:
+    """Redraw a finished run's plots from its stored tables, without solving (`afms plot RUN_DIR`)."""
+    from afms_cli.engine.pipeline import redraw
+
+    return redraw(run_dir)

@@ -62,7 +62,3 @@ class CaseError(AfmsError):
 
 class SolverError(AfmsError):
     """A solver that failed or produced non-finite results (exit code 1); names the case's parameters."""
-
-
-class NotBuiltError(AfmsError):
-    """A subcommand of the design card that is not implemented yet (exit code 2)."""

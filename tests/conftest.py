@@ -67,6 +67,6 @@ def sec39_case():
 def validated(raw: dict):
     """The single validated Beam1DCase of a raw mapping."""
     from afms_cli.inputs.expand import load_case
-    from afms_cli.schema.common import Beam1DCase
+    from afms_cli.models.beam1d.case import Beam1DCase
 
     return load_case(raw, Beam1DCase).points[0].case

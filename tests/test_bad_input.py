@@ -208,7 +208,7 @@ def test_a_pipe_with_a_writer_is_read(tmp_path):
 def test_merge_keys_are_standard_yaml_and_accepted(tmp_path):
     """`<<: *anchor` merges a mapping; the case's own keys win; the case is the written-out one (same key)."""
     from afms_cli.inputs.expand import load_case
-    from afms_cli.schema.common import Beam1DCase
+    from afms_cli.models.beam1d.case import Beam1DCase
     from afms_cli.engine.store import case_key
 
     text = """
@@ -392,7 +392,8 @@ def test_plausibility_ranges_cover_every_quantity_kind_of_the_cases():
             "turn rate (angle per period)", "number"}
     kinds = set()
     from afms_cli.models.bar2d.case import Bar2DCase
-    from afms_cli.schema.common import Beam1DCase, HeadCase
+    from afms_cli.models.beam1d.case import Beam1DCase
+    from afms_cli.models.head.case import HeadCase
     from afms_cli.workflows.steer.case import SteerFile
 
     def walk(cls, seen):
@@ -487,8 +488,8 @@ def test_a_beta_regression_of_cases_given_by_their_bending_stiffness_is_refused(
 
 
 @pytest.mark.parametrize("options, message", [
-    (("--jobs", "0"), "--jobs: must be >= 1, got 0"),
-    (("--backend", "spark"), "--backend: must be one of loky, dask, got 'spark'"),
+    (("--jobs", "0"), "jobs (--jobs): must be >= 1, got 0"),
+    (("--backend", "spark"), "backend (--backend): must be one of loky, dask, got 'spark'"),
 ], ids=["no workers", "unknown backend"])
 def test_bad_sweep_options_are_refused(tmp_path, app, options, message):
     refused(invoke(app, "sweep", write(tmp_path, SWEEP), "--runs", tmp_path / "runs", *options), message,
@@ -606,7 +607,7 @@ def test_an_interrupted_joblib_map_closes_without_the_cancelled_warning():
     """Item 2.12: joblib warns 'N tasks ... have been cancelled' when its generator is closed early."""
     from joblib import Parallel, delayed
 
-    from afms_cli.engine.pipeline import quietly_closed
+    from afms_cli.engine.parallel import quietly_closed
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

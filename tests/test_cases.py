@@ -5,7 +5,8 @@ import copy
 import pytest
 
 from afms_cli.inputs.expand import load_case
-from afms_cli.schema.common import Beam1DCase, HeadCase
+from afms_cli.models.beam1d.case import Beam1DCase
+from afms_cli.models.head.case import HeadCase
 from afms_cli.errors import CaseError
 
 

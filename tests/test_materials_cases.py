@@ -13,7 +13,7 @@ import yaml
 from afms_cli import api
 from afms_cli.models.bar2d.case import Bar2DCase
 from afms_cli.inputs.expand import load_case
-from afms_cli.schema.common import Beam1DCase
+from afms_cli.models.beam1d.case import Beam1DCase
 from afms_cli.errors import CaseError
 from afms_cli.units import NORMALISED_DIGITS
 from tests.conftest import CONFIGS, SEC39_SWIMMER

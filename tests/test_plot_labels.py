@@ -25,12 +25,12 @@ import pytest
 import yaml
 
 from afms_cli import api
-from afms_cli.engine.registry import SOLVERS
+from afms_cli.engine.registry import COMMANDS
 from tests.conftest import CONFIGS, INITIAL_SWIMMER, SEC39_SWIMMER, SEED
 from tests.test_compare_exp import synthetic_dma
 
 #: The commands that draw plots.
-PLOTTING = sorted(name for name, entry in SOLVERS.items() if entry.plot)
+PLOTTING = sorted(name for name, entry in COMMANDS.items() if entry.plot)
 
 #: Words naming a dimensional quantity: a label holding one must give its unit in brackets.
 DIMENSIONAL_WORDS = ("velocity", "speed", "frequency", "amplitude", "length", "modulus", "pressure", "temperature",
@@ -424,7 +424,7 @@ def _record_plots(command: str, patch) -> list[dict]:
     """
     from matplotlib.figure import Figure
 
-    module_name, _, name = SOLVERS[command].plot.partition(":")
+    module_name, _, name = COMMANDS[command].plot.partition(":")
     module = importlib.import_module(module_name)
     plot, savefig = getattr(module, name), Figure.savefig
     calls: list[dict] = []

@@ -7,7 +7,7 @@ import re
 import pytest
 
 from afms_cli.inputs.expand import load_case
-from afms_cli.engine.registry import SOLVERS
+from afms_cli.engine.registry import COMMANDS
 from tests.conftest import CONFIGS, REPO
 
 MAKE_LINE = re.compile(r"^\t\$\(AFMS\) (\S+) (configs/\S+\.yaml)$", re.MULTILINE)
@@ -47,12 +47,12 @@ def test_every_case_file_validates(command, path):
     if command == "sweep":
         from afms_cli.workflows.sweep.case import load_sweep
 
-        sweep = load_sweep(REPO / path, lambda name: SOLVERS[name].load("case_model"),
-                           lambda name: SOLVERS[name].ignored_sections)
+        sweep = load_sweep(REPO / path, lambda name: COMMANDS[name].resolve("case_model"),
+                           lambda name: COMMANDS[name].ignored_sections)
         assert sweep.n_points or sweep.parameters
         return
-    entry = SOLVERS[command]
-    loaded = load_case(REPO / path, entry.load("case_model"), entry.ignored_sections)
+    entry = COMMANDS[command]
+    loaded = load_case(REPO / path, entry.resolve("case_model"), entry.ignored_sections)
     assert loaded.points
 
 
@@ -63,8 +63,8 @@ SWIMMERS = {"sec3-9-kaynak": "beam1d", "kaynak-bar2d": "bar2d", "L1": "bar2d"}
 def test_every_swimmer_case_validates():
     assert {path.stem for path in (CONFIGS / "swimmers").glob("*.yaml")} == set(SWIMMERS)
     for name, command in SWIMMERS.items():
-        entry = SOLVERS[command]
-        assert load_case(CONFIGS / "swimmers" / f"{name}.yaml", entry.load("case_model")).points
+        entry = COMMANDS[command]
+        assert load_case(CONFIGS / "swimmers" / f"{name}.yaml", entry.resolve("case_model")).points
 
 
 def imports_of(path):
@@ -87,9 +87,9 @@ def test_the_code_digest_covers_every_module_that_computes_results():
     def covered(relative: str) -> bool:
         return any(fnmatch.fnmatch(relative, pattern) for pattern in RESULT_MODULES)
 
-    for entry in SOLVERS.values():
-        for attribute in ("runner", "solve_point", "case_model", "plan_block", "solve_block"):
-            target = getattr(entry, attribute)
+    for entry in COMMANDS.values():
+        for attribute in ("load_input", "compute", "solve_point", "case_model", "plan_block", "solve_block"):
+            target = getattr(entry, attribute, None)
             if target:
                 module = target.partition(":")[0].removeprefix("afms_cli.").replace(".", "/") + ".py"
                 assert covered(module), f"{entry.name}.{attribute}: {module} is not in provenance.RESULT_MODULES"

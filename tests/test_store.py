@@ -78,7 +78,7 @@ def test_non_finite_results_are_refused(tmp_path, initial_case, monkeypatch):
 
 def _key(raw):
     from afms_cli.inputs.expand import load_case
-    from afms_cli.schema.common import Beam1DCase
+    from afms_cli.models.beam1d.case import Beam1DCase
 
     return store.case_key("beam1d", load_case(raw, Beam1DCase).identity())
 

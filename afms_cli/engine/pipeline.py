@@ -1,25 +1,27 @@
-"""Running a case file end to end: validate, look up the run store, solve, write, plot.
+"""The one run pipeline every command goes through: load, key, store hit, compute, write.
 
-This is the layer the CLI and the importable functions of afms_cli.api call. Each point of a case
-(its scan values x series) is solved by the command's solver; tables of all points are concatenated
-with `series` and `scan_value` columns; the run folder holds case.yaml, the tables as Parquet (with
-the case in their metadata), summary.json and the plots.
+`execute(command, source)` reads and validates the input with the registry entry's `load_input`,
+keys the run (engine.store.case_key), answers it from the run store when it is there, else calls the
+entry's `compute` and writes the run folder atomically with `write_run`: the normalised input, the
+tables as Parquet (the input in their metadata), extra text files, the plots and summary.json. The
+CLI and afms_cli.api call nothing else. `redraw(run_dir)` draws a finished run's plots again from its
+stored tables (`afms plot`), without solving.
 """
 
 from __future__ import annotations
 
 import datetime as _dt
 import json
-import math
-import sys
-from dataclasses import dataclass
+import shutil
+from contextlib import ExitStack
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Protocol
 
 from afms_cli import MODEL_VERSION, __version__
-from afms_cli.errors import AfmsError, NotBuiltError, SolverError
+from afms_cli.engine.progress import Progress, quiet
 from afms_cli.engine.provenance import code_digest
-from afms_cli.engine.registry import SOLVERS, case_models
+from afms_cli.engine.registry import COMMANDS, OPTIONS, Command
 from afms_cli.engine.store import (
     SCHEMA_VERSION,
     SUMMARY_FILE,
@@ -30,9 +32,8 @@ from afms_cli.engine.store import (
     run_metadata,
     write_table,
 )
-
-#: Summary keys tried in turn to rank the points of a scan (the best point's figures head the summary).
-RANKING_KEYS = ("v_max_um_s", "v_um_s", "V_cs", "y0a_m")
+from afms_cli.engine.tables import check_finite
+from afms_cli.errors import CaseError, SolverError
 
 
 @dataclass(frozen=True)
@@ -44,7 +45,7 @@ class RunResult:
     command : str
     run_dir : Path
     cached : bool
-        True when the run store already held this case.
+        True when the run store already held this input.
     case_hash : str
     summary : dict
         Contents of summary.json.
@@ -63,6 +64,7 @@ class RunResult:
 
     @property
     def warnings(self) -> list[dict]:
+        """The validity warnings, each once, with how many points raised it."""
         return self.summary.get("warnings", [])
 
     def payload(self) -> dict:
@@ -75,78 +77,183 @@ class RunResult:
         return read_table(self.run_dir / f"{name}.parquet")
 
 
-def quiet(message: str) -> None:
-    """A progress callback that says nothing."""
-    return None
+class LoadedInput(Protocol):
+    """What a command's `load_input` returns: a validated input, nothing solved yet."""
+
+    case_file: str  # the name the normalised input is written under in the run folder
+
+    def identity(self) -> dict:
+        """What keys the run: the normalised input without what changes no result (its title)."""
+
+    def normalised(self) -> dict:
+        """The normalised input, itself a valid input file (written as `case_file`)."""
 
 
-def run(command: str, case: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
-        progress: Callable[[str], None] | None = None, detail: Callable[[str], None] | None = None) -> RunResult:
-    """Run `command` on a case file (or mapping), or answer it from the run store.
+@dataclass
+class Outcome:
+    """What a command's `compute` returns, before it is written as a run folder.
+
+    Attributes
+    ----------
+    result : dict
+        summary.json's 'result' (checked finite before anything is written).
+    tables : dict
+        name -> columns (name -> 1D array or list) or a pyarrow.Table.
+    warnings : list of dict
+        Validity warnings, each once (engine.tables.merge_warnings).
+    texts : dict of file name -> text
+        Further files of the run (fitk's regression.yaml, compare-exp's master.yaml).
+    answered_by : Path or None
+        A finished run folder of this key that another process wrote while this one waited (sweep's lock):
+        it is returned as a cached run, and nothing is written.
+    reported : dict
+        What this call did rather than what the run is (a sweep's points computed now): passed to the entry's
+        `present`, never stored.
+    """
+
+    result: dict
+    tables: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)
+    texts: dict = field(default_factory=dict)
+    answered_by: Path | None = None
+    reported: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class RunContext:
+    """What a command's `load_input` and `compute` are given.
+
+    Attributes
+    ----------
+    command : Command
+        The registry entry.
+    store : RunStore
+    force : bool
+        Recompute even if stored (partial answers are discarded too).
+    progress : callable
+        Receives progress messages (the CLI prints them on stderr).
+    detail : callable or None
+        Receives a single solve's step-by-step messages (--verbose).
+    options : dict
+        The entry's options (jobs, backend, scheduler), checked.
+    key : str or None
+        The run's key (set once the input is loaded).
+    resources : contextlib.ExitStack
+        Held from `compute` until the run is written (a sweep's lock and its Dask client).
+    """
+
+    command: Command
+    store: RunStore
+    force: bool = False
+    progress: Progress = quiet
+    detail: Progress | None = None
+    options: dict = field(default_factory=dict)
+    key: str | None = None
+    partials: list = field(default_factory=list)  # [(folder, keep_on_failure)], cleaned by execute()
+    after_commit: list = field(default_factory=list)  # callables(final run folder), called by execute()
+    resources: ExitStack = field(default_factory=ExitStack)
+
+    def partial(self, key: str | None = None, keep_on_failure: bool = False) -> Path:
+        """The folder where answers are kept across an interrupted run: `runs/<command>/.partial-<key>`.
+
+        The folder is not created here. execute() removes it once the run is committed, and when the run fails
+        with a CaseError or SolverError unless `keep_on_failure`; an interrupt (Ctrl-C) keeps it, so the same
+        command resumes. With `force` it is emptied first.
+        """
+        folder = self.store.root / self.command.name / f".partial-{key or self.key}"
+        if self.force:
+            shutil.rmtree(folder, ignore_errors=True)
+        self.partials.append((folder, keep_on_failure))
+        return folder
+
+
+def command_entry(command: str) -> Command:
+    """The registry entry of `command` (CaseError naming the commands there are)."""
+    entry = COMMANDS.get(command)
+    if entry is None:
+        raise CaseError(f"unknown command {command!r}; afms has {', '.join(COMMANDS)}")
+    return entry
+
+
+def checked_options(entry: Command, options: dict) -> dict:
+    """The entry's options with their defaults; CaseError for an option it does not take or a bad value."""
+    unknown = sorted(set(options) - set(entry.options))
+    if unknown:
+        raise CaseError(f"afms {entry.name} takes no option {', '.join(unknown)}")
+    values = {name: options.get(name, OPTIONS[name].default) for name in entry.options}
+    if "jobs" in values and (not isinstance(values["jobs"], int) or values["jobs"] < 1):
+        raise CaseError(f"jobs (--jobs): must be >= 1, got {values['jobs']}")
+    return values
+
+
+def execute(command: str, source: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
+            progress: Progress | None = None, detail: Progress | None = None, **options: Any) -> RunResult:
+    """Run `command` on an input file (or mapping), or answer it from the run store.
 
     Parameters
     ----------
     command : str
-        A subcommand of afms ('head', 'beam1d', ...).
-    case : path or dict
+        A subcommand of afms ('head', 'beam1d', 'sweep', ...).
+    source : path or dict
+        The input file, or its mapping.
     runs_root : path
         Root of the run store.
     force : bool
-        Recompute even if the run store has this case.
+        Recompute even if the run store has this input.
     progress : callable, optional
         Receives progress messages (the CLI prints them on stderr).
     detail : callable, optional
         Receives a single point's step-by-step solver messages (the modes tried, each F_a iterate); the CLI
         passes them on with --verbose only.
+    **options
+        The command's options (registry OPTIONS: jobs, backend, scheduler).
 
     Raises
     ------
     CaseError
-        The case cannot be run (nothing is written).
+        The input cannot be run (nothing is written).
     SolverError
         A solver failed (nothing is written).
     """
-    progress = progress or quiet
-    entry = SOLVERS.get(command)
-    if entry is None:
-        raise NotBuiltError(f"unknown command {command!r}")
-    if not entry.built:
-        raise NotBuiltError(f"afms {command} is not built yet (issue #{entry.issue})")
-    if entry.runner is not None:  # a command that runs itself (sweep)
-        return entry.load("runner")(case, runs_root=runs_root, force=force, progress=progress)
-    from afms_cli.inputs.expand import load_case
-
-    loaded = load_case(case, entry.load("case_model"), entry.ignored_sections, others=case_models)
-    normalised = loaded.normalised()
+    entry = command_entry(command)
+    context = RunContext(entry, RunStore(runs_root), force, progress or quiet, detail, checked_options(entry, options))
+    loaded = entry.resolve("load_input")(source, context)
     key = case_key(command, loaded.identity())
-    store = RunStore(runs_root)
-    if (stored := stored_run(store, command, key, force)) is not None:
-        return stored
-    store.require_writable(command)
+    if (stored := stored_run(context.store, command, key, force)) is not None:
+        return _presented(entry, stored, None)
+    context.store.require_writable(command)
+    context = replace(context, key=key)
+    try:
+        with context.resources:
+            outcome = entry.resolve("compute")(loaded, context)
+            if outcome.answered_by is not None:
+                folder = outcome.answered_by
+                written = RunResult(command, folder, True, key, RunStore.read_summary(folder))
+            else:
+                summary = {**summary_header(command, key, source), "warnings": outcome.warnings,
+                           "tables": sorted(outcome.tables), "result": outcome.result}
+                written = write_run(context.store, command, key, loaded.normalised(), outcome.tables, summary,
+                                    context.progress, force, case_file=loaded.case_file, texts=outcome.texts)
+            for callback in context.after_commit:
+                callback(written.run_dir)
+    except (CaseError, SolverError):  # a run that cannot succeed leaves nothing behind (an interrupt keeps it)
+        for folder, keep in context.partials:
+            if not keep:
+                shutil.rmtree(folder, ignore_errors=True)
+        raise
+    for folder, _ in context.partials:
+        shutil.rmtree(folder, ignore_errors=True)
+    return _presented(entry, written, None if written.cached else outcome.reported)
 
-    solve_point = entry.load("solve_point")
-    results = []
-    many = len(loaded.points) > 1
-    point_progress = quiet if many or detail is None else detail  # one bar for many points, not a line per point
-    for point in _progress_bar(loaded.points, command, enabled=many and progress is not quiet):
-        label = _point_label(point, loaded.scan_parameter)
-        try:
-            results.append(solve_point(point.case, point_progress))
-        except SolverError as error:
-            raise SolverError(f"{error} at {label}" if label else str(error)) from error
-        except AfmsError:
-            raise
-        except Exception as error:  # numerical failure inside a solver: name the case
-            raise SolverError(f"afms {command} failed for {label or 'the case'}: {type(error).__name__}: {error}") from error
-    result = _assemble_result(loaded, results)
-    tables = _assemble_tables(loaded, results, entry.best_point_tables, result.get("best_point"))
-    summary = {
-        **summary_header(command, key, case),
-        "warnings": _warnings(results),
-        "tables": sorted(tables),
-        "result": result,
-    }
-    return write_run(store, command, key, normalised, tables, summary, progress, force)
+
+def _presented(entry: Command, result: RunResult, reported: dict | None) -> RunResult:
+    """The run as the command gives it back (its registry `present` hook, if any)."""
+    return result if entry.present is None else entry.resolve("present")(result, reported)
+
+
+def run(command: str, case: str | Path | dict, **keywords: Any) -> RunResult:
+    """`execute`, under the name afms_cli.api and older scripts use."""
+    return execute(command, case, **keywords)
 
 
 def stored_run(store: RunStore, command: str, key: str, force: bool) -> RunResult | None:
@@ -161,17 +268,17 @@ def write_run(store: RunStore, command: str, key: str, normalised: dict, tables:
               progress: Callable[[str], None], force: bool, case_file: str = "case.yaml",
               texts: dict[str, str] | None = None) -> RunResult:
     """Write a finished run as one folder, atomically: the normalised input, the tables, extra text files,
-    the plots and summary.json (checked finite first). Every command that stores a run uses this.
+    the plots and summary.json (checked finite first). Every command's run is written here.
 
     Parameters
     ----------
     normalised : dict
         The normalised input (written as `case_file`, and embedded in every table's metadata).
-    tables : dict of name -> columns
+    tables : dict of name -> columns or pyarrow.Table
     summary : dict
         summary.json without 'plots' (added here).
     texts : dict of file name -> text, optional
-        Further files of the run (fitk's regression.yaml).
+        Further files of the run.
     """
     import yaml
 
@@ -183,7 +290,7 @@ def write_run(store: RunStore, command: str, key: str, normalised: dict, tables:
             write_table(staged / f"{name}.parquet", columns, metadata)
         for name, text in (texts or {}).items():
             atomic_write_text(staged / name, text)
-        summary["plots"] = draw_plots(SOLVERS[command], staged, summary, progress)
+        summary["plots"] = draw_plots(COMMANDS[command], staged, summary, progress)
         atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
         final = store.commit(staged, command, key, replace=force)
     return RunResult(command, final, False, key, store.read_summary(final))
@@ -203,190 +310,45 @@ def summary_header(command: str, key: str, source) -> dict:
     }
 
 
-def _progress_bar(points, command: str, enabled: bool):
-    """The points, with a tqdm bar on stderr (points done, rate, time left) when stderr is a terminal."""
-    if not enabled:
-        return points
-    from tqdm import tqdm
-
-    return tqdm(points, desc=f"afms {command}", unit="point", file=sys.stderr, disable=None, leave=False)
-
-
-def _point_label(point, scan_parameter: str | None) -> str:
-    parts = []
-    if point.series is not None:
-        parts.append(f"series '{point.series}'")
-    if scan_parameter is not None:
-        parts.append(f"{scan_parameter} = {point.scan_value}")
-    return ", ".join(parts)
-
-
-def _assemble_tables(loaded, results, best_point_tables=(), best=None) -> dict[str, dict[str, Any]]:
-    """Concatenate each named table over points, with series / scan_value columns when they vary.
-
-    Tables named in `best_point_tables` are kept for one scan value per series: the best point's.
-    """
-    has_series = any(point.series is not None for point in loaded.points)
-    has_scan = loaded.scan_parameter is not None
-    names = []
-    for result in results:
-        names.extend(name for name in result.tables if name not in names)
-    tables: dict[str, dict[str, Any]] = {}
-    for name in names:
-        columns: dict[str, list] = {}
-        for point, result in zip(loaded.points, results):
-            table = result.tables.get(name)
-            if table is None:
-                continue
-            if best is not None and has_scan and name in best_point_tables and point.scan_value != best["scan_value"]:
-                continue
-            length = len(next(iter(table.values())))
-            if has_series:
-                columns.setdefault("series", []).extend([point.series] * length)
-            if has_scan:
-                columns.setdefault("scan_value", []).extend([point.scan_value] * length)
-            for column, values in table.items():
-                columns.setdefault(column, []).extend(list(values))
-        tables[name] = {column: table_column(values) for column, values in columns.items()}
-    if len(loaded.points) > 1:
-        rows = [_scalar_items(result.summary) for result in results]
-        keys = []
-        for row in rows:
-            keys.extend(key for key in row if key not in keys)
-        points: dict[str, list] = {}
-        if has_series:
-            points["series"] = [point.series for point in loaded.points]
-        if has_scan:
-            points["scan_value"] = [point.scan_value for point in loaded.points]
-        for key in keys:
-            points[key] = [row.get(key) for row in rows]
-        tables["points"] = {column: table_column(values) for column, values in points.items()}
-    return tables
-
-
-def resumable_map(function: Callable, arguments: list[tuple], jobs: int, partial: Path | None,
-                  progress: Callable[[str], None], what: str) -> list:
-    """function(*arguments[i]) for every i, in order (joblib loky when jobs > 1), each answer kept in `partial`
-    (pickled, atomically) as it arrives; answers already there are not computed again, so an interrupted
-    run resumes. The caller names `partial` by the run key (the code digest is in it) and removes it
-    once the run is committed, or when the run fails for good. `what` names the items in the message.
-    """
-    import pickle
-
-    from afms_cli.engine.store import atomic_write_bytes
-
-    answers: dict[int, Any] = {}
-    if partial is not None:
-        partial.mkdir(parents=True, exist_ok=True)
-        for i in range(len(arguments)):
-            stored = partial / f"row-{i:05d}.pkl"
-            if stored.is_file():
-                answers[i] = pickle.loads(stored.read_bytes())  # written by this code version (the key)
-        if answers:
-            progress(f"{what}: {len(answers)} of {len(arguments)} done before; resuming")
-    todo = [i for i in range(len(arguments)) if i not in answers]
-
-    def keep(i: int, answer) -> None:
-        answers[i] = answer
-        if partial is not None:
-            atomic_write_bytes(partial / f"row-{i:05d}.pkl", pickle.dumps(answer))
-
-    if jobs > 1 and len(todo) > 1:
-        from joblib import Parallel, delayed
-
-        results = Parallel(n_jobs=min(jobs, len(todo)), backend="loky", return_as="generator")(
-            delayed(_indexed)(function, i, arguments[i]) for i in todo)
-        for i, answer in quietly_closed(results):
-            keep(i, answer)
-    else:
-        for i in todo:
-            keep(i, function(*arguments[i]))
-    return [answers[i] for i in range(len(arguments))]
-
-
-def quietly_closed(results):
-    """The items of a joblib result generator; if the loop stops early (Ctrl-C, a failed item), the generator
-    is closed here, without joblib's "N tasks ... have been cancelled" warning on stderr."""
-    import warnings
-
-    try:
-        for item in results:  # not `yield from`, which would pass close() on to joblib before the filter is set
-            yield item
-    finally:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            results.close()
-
-
-def _indexed(function: Callable, i: int, arguments: tuple) -> tuple[int, Any]:
-    return i, function(*arguments)
-
-
-def table_column(values: list):
-    """A list as a numpy array when it is purely numeric and complete, else as a list (None -> null)."""
-    import numpy as np
-
-    if all(isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) for v in values):
-        array = np.asarray(values, dtype=float if any(isinstance(v, (float, np.floating)) for v in values) else int)
-        if array.dtype.kind == "f" and not np.all(np.isfinite(array)):
-            raise SolverError("a result column holds NaN or infinity; nothing was written")
-        return array
-    return values
-
-
-def _scalar_items(summary: dict) -> dict:
-    return {key: value for key, value in summary.items() if isinstance(value, (int, float, str, bool)) or value is None}
-
-
-def _assemble_result(loaded, results) -> dict:
-    if len(results) == 1:
-        return results[0].summary
-    points = []
-    for point, result in zip(loaded.points, results):
-        row = {"series": point.series, "scan_value": point.scan_value}
-        row.update(_scalar_items(result.summary))
-        points.append(row)
-    rank_key = next((key for key in RANKING_KEYS if key in results[0].summary), None)
-    best_index = 0
-    if rank_key is not None:
-        best_index = max(range(len(results)), key=lambda i: results[i].summary.get(rank_key) or -math.inf)
-    best = dict(results[best_index].summary)
-    best["best_point"] = {"series": loaded.points[best_index].series, "scan_value": loaded.points[best_index].scan_value,
-                          "ranked_by": rank_key}
-    best["scan_parameter"] = loaded.scan_parameter
-    best["scan_unit"] = loaded.scan_unit
-    best["points"] = points
-    return best
-
-
-def _warnings(results) -> list[dict]:
-    """Validity warnings, each once, with how many points raised it."""
-    seen: dict[str, dict] = {}
-    for result in results:
-        for warning in result.warnings:
-            item = seen.setdefault(warning.bound, {**warning.as_dict(), "points": 0})
-            item["points"] += 1
-    return list(seen.values())
-
-
-def check_finite(value: Any, command: str) -> None:
-    """SolverError if a summary holds NaN or infinity anywhere (nothing is written then)."""
-    if isinstance(value, float) and not math.isfinite(value):
-        raise SolverError(f"afms {command} produced a non-finite result; nothing was written")
-    if isinstance(value, dict):
-        for item in value.values():
-            check_finite(item, command)
-    if isinstance(value, list):
-        for item in value:
-            check_finite(item, command)
-
-
-def draw_plots(entry, folder: Path, summary: dict, progress) -> list[str]:
+def draw_plots(entry: Command, folder: Path, summary: dict, progress) -> list[str]:
     """Draw the run's plots from its files; a plotting failure is reported, never loses the results."""
-    if entry.plot is None:
-        return []
     try:
-        return entry.load("plot")(folder, summary)
+        return entry.resolve("plot")(folder, summary)
     except Exception as error:  # noqa: BLE001 - plots are secondary to results
         progress(f"warning: plots could not be drawn ({type(error).__name__}: {error})")
         return []
+
+
+def redraw(run_dir: str | Path) -> RunResult:
+    """Draw a finished run's plots again from its stored tables (`afms plot RUN_DIR`), without solving.
+
+    Only the image files and summary.json's 'plots' list change; every table and every result stays as it is.
+    A plot that used to exist and is no longer drawn is removed.
+
+    Raises
+    ------
+    CaseError
+        `run_dir` is not a finished afms run folder (no summary.json, or an unknown command).
+    SolverError
+        A plot could not be drawn (the run folder is left as it was).
+    """
+    folder = Path(run_dir)
+    if not (folder / SUMMARY_FILE).is_file():
+        raise CaseError(f"{folder}: not a finished afms run folder (no {SUMMARY_FILE})")
+    try:
+        summary = RunStore.read_summary(folder)
+        command = summary["command"]
+    except (ValueError, KeyError, TypeError):
+        raise CaseError(f"{folder}: {SUMMARY_FILE} is not an afms run summary") from None
+    entry = command_entry(command)
+    old_plots = list(summary.get("plots") or [])
+    try:  # each image is replaced atomically (plotting.save), so the folder never holds half a file
+        drawn = entry.resolve("plot")(folder, summary)
+    except Exception as error:  # noqa: BLE001 - named; the tables and results are untouched
+        raise SolverError(f"afms plot {folder}: the {command} plots could not be drawn: "
+                          f"{type(error).__name__}: {error}") from error
+    for name in set(old_plots) - set(drawn):
+        (folder / name).unlink(missing_ok=True)
+    summary["plots"] = drawn
+    atomic_write_text(folder / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
+    return RunResult(command, folder, True, summary.get("case_hash", folder.name), summary)

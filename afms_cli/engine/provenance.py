@@ -14,7 +14,8 @@ from pathlib import Path
 #: Package-relative globs of the modules whose code determines results (every plot.py is excluded below:
 #: a plot fix does not invalidate stored results; `afms plot RUN_DIR` redraws them).
 RESULT_MODULES = ("physics/*.py", "schema/*.py", "inputs/*.py", "models/*.py", "models/*/*.py",
-                  "workflows/*/*.py", "units.py", "engine/pipeline.py", "engine/store.py", "engine/registry.py")
+                  "workflows/*/*.py", "units.py", "engine/pipeline.py", "engine/points.py", "engine/tables.py",
+                  "engine/parallel.py", "engine/store.py", "engine/registry.py")
 #: File names never hashed, wherever they are.
 EXCLUDED_NAMES = ("plot.py",)
 

@@ -70,12 +70,16 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode())
 
 
-def write_table(path: Path, columns: dict[str, Any], metadata: dict[str, str]) -> None:
-    """Write a table (column name -> 1D array or list; None is a null) as Parquet, atomically.
+def write_table(path: Path, columns, metadata: dict[str, str]) -> None:
+    """Write a table (column name -> 1D array or list, None a null; or a pyarrow.Table) as Parquet, atomically.
 
     `metadata` is stored in the Parquet schema's key-value metadata (e.g. the normalised case).
     """
     import pyarrow as pa
+
+    if isinstance(columns, pa.Table):
+        write_arrow_table(path, columns, metadata)
+        return
 
     arrays = {name: pa.array(list(values) if isinstance(values, (list, tuple)) else values) for name, values in columns.items()}
     write_arrow_table(path, pa.table(arrays), metadata)

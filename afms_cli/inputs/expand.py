@@ -95,6 +95,8 @@ class LoadedCase:
     base: BaseModel
     series_sets: list[dict] = field(default_factory=list)
     scan_values: list = field(default_factory=list)
+    #: The name the normalised case is written under in a run folder.
+    case_file: ClassVar[str] = "case.yaml"
 
     def normalised(self) -> dict:
         """The normalised case, itself a case file: the base sections in canonical units, and the series

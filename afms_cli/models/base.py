@@ -110,3 +110,19 @@ def _implausible(case) -> str:
         return ""
     found = plausibility_warnings(case)
     return f"; implausible input: {found[0].message}" if found else ""
+
+
+def headline(result: dict, keys: tuple[str, ...], hidden: tuple[str, ...] = ()) -> list[str]:
+    """The line `afms <model>` prints under its first: `key = value` for each of `keys` the result has.
+
+    Parameters
+    ----------
+    result : dict
+        A run's summary 'result'.
+    keys : tuple of str
+        The registry entry's shown_keys, in order.
+    hidden : tuple of str
+        Keys not shown for this result (e.g. a tethered swimmer's velocity).
+    """
+    shown = [f"{key} = {result[key]:.6g}" for key in keys if isinstance(result.get(key), (int, float)) and key not in hidden]
+    return ["  " + ", ".join(shown)] if shown else []

@@ -21,7 +21,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from afms_cli.schema.common import Section
+from afms_cli.schema.section import Section
 from afms_cli.schema.quantities import number
 
 #: Coefficient names of each Table 4-1 form: linear K = a x + b; rational K = (a x^2 + b x + c) / (x + d).

@@ -18,7 +18,8 @@ from pydantic import Discriminator, Field, Tag, ValidationInfo, model_serializer
 
 from afms_cli.schema.k_formula import KFormula
 from afms_cli.schema.master_curve import MasterSource, RederivesMaterial, with_master_values
-from afms_cli.schema.common import PrescribedHeadMotion, Section
+from afms_cli.schema.common import PrescribedHeadMotion
+from afms_cli.schema.section import Section
 from afms_cli.schema.section import Title
 from afms_cli.schema.quantities import (
     Density,

@@ -22,7 +22,8 @@ from typing import Callable
 
 import numpy as np
 
-from afms_cli.schema.common import Beam1DCase, HeadCoefficients
+from afms_cli.models.beam1d.case import Beam1DCase
+from afms_cli.schema.common import HeadCoefficients
 from afms_cli.schema.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
 from afms_cli.errors import SolverError
 from afms_cli.physics import cantilever, cauchy_euler, galerkin, propulsion, taper, uniform

@@ -14,7 +14,7 @@ from typing import Callable
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from afms_cli.schema.common import Transient
+from afms_cli.models.beam1d.case import Transient
 from afms_cli.errors import SolverError
 from afms_cli.physics import galerkin
 

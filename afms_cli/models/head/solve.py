@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from afms_cli.schema.common import HeadCase
+from afms_cli.models.head.case import HeadCase
 from afms_cli.schema.presets import PRESET_FREQUENCY_RANGE, PRESET_PRESSURE_RANGE
 from afms_cli.physics.acoustics import head_amplitudes, particle_displacement_amplitude
 from afms_cli.models.base import PointResult, ValidityWarning, acoustic_pressure, plausibility_warnings

@@ -135,7 +135,7 @@ def swimmer_reynolds(case, speed: float, amplitude: float, frequency: float) -> 
 def model_case_class(command: str):
     """The case model of a model command."""
     if command == "beam1d":
-        from afms_cli.schema.common import Beam1DCase
+        from afms_cli.models.beam1d.case import Beam1DCase
 
         return Beam1DCase
     from afms_cli.models.bar2d.case import Bar2DCase

@@ -21,14 +21,14 @@ from __future__ import annotations
 import copy
 import hashlib
 import math
-import shutil
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
 from afms_cli.errors import AfmsError, CaseError, SolverError
-from afms_cli.engine.pipeline import RunResult, quiet, stored_run, summary_header, table_column, write_run
-from afms_cli.engine.store import RunStore, case_key
+from afms_cli.engine.pipeline import Outcome
+from afms_cli.engine.progress import quiet
+from afms_cli.engine.tables import table_column
 
 #: The master-curve file a materials fit writes into its run folder.
 MASTER_FILE = "master.yaml"
@@ -74,7 +74,17 @@ class LoadedCompare:
     models: list[ModelBase] = field(default_factory=list)
     calibrations: dict = field(default_factory=dict)  # group -> solvers.compare_exp.Calibration
     tasks: list[Task] = field(default_factory=list)
-    identity: dict = field(default_factory=dict)
+    key_identity: dict = field(default_factory=dict)
+    material: dict | None = None  # the WLF fit of `dma` (done while loading: a bad table fails before any fit runs)
+    case_file: str = "compare.yaml"
+
+    def identity(self) -> dict:
+        """What keys the run: the file, with its CSVs, models' cases and fitted K by content."""
+        return self.key_identity
+
+    def normalised(self) -> dict:
+        """What the run folder keeps as compare.yaml: the identity with the title."""
+        return {"title": self.spec.title, **self.key_identity}
 
 
 def load_compare(source: str | Path | dict, runs_root: str | Path = "runs",
@@ -137,7 +147,7 @@ def _load(raw: dict, folder: Path, runs_root, progress, run_fits: bool, jobs: in
         loaded.calibrations = _calibrations(spec, loaded)
         loaded.models = [_model(i, model, folder, runs_root, progress, run_fits, jobs) for i, model in enumerate(spec.models)]
         loaded.tasks = _tasks(spec, loaded)
-    loaded.identity = {
+    loaded.key_identity = {
         # the CSVs enter by their content below, not by their names
         "file": spec.model_dump(mode="json", exclude_none=True, exclude={
             "title": True, "models": True, "dma": {"table"}, "experiments": {"table": True, "calibration": {"table"}}}),
@@ -245,12 +255,12 @@ def _model(index: int, model, folder: Path, runs_root, progress, run_fits: bool,
 
 def _fitted_K(where: str, path: Path, runs_root, progress, run_fits: bool = True, jobs: int = 2) -> float:
     """The K of a fitk file: its shared K, or its one case's K (its K_start when `run_fits` is False)."""
-    from afms_cli.workflows.fitk.run import load_fit, run_fitk
+    from afms_cli.engine.pipeline import command_entry, execute
 
     try:
-        if not run_fits:
-            return float(load_fit(path).K_start)
-        result = run_fitk(path, runs_root=runs_root, progress=progress, jobs=jobs).result
+        if not run_fits:  # the fit file validated by the fitk command's own load step
+            return float(command_entry("fitk").resolve("load_input")(path).K_start)
+        result = execute("fitk", path, runs_root=runs_root, progress=progress, jobs=jobs).result
     except CaseError as error:
         raise CaseError([f"{where}.K.fit: {line}" for line in error.lines()]) from None
     if result.get("shared"):
@@ -334,80 +344,56 @@ def _tasks(spec, loaded: LoadedCompare) -> list[Task]:
     return tasks
 
 
-def run_compare_exp(source: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
-                    progress: Callable[[str], None] | None = None) -> RunResult:
-    """Run a compare-exp file, or answer it from the run store.
-
-    Parameters
-    ----------
-    source : path or dict
-    runs_root : path
-    force : bool
-    jobs : int
-        Worker processes for the model solves (joblib loky); 1 solves them in this process.
-    progress : callable, optional
-
-    Returns
-    -------
-    RunResult
-        result: 'rows' (one entry per experiment row, each model's prediction and deviation),
-        'max_rel_deviation', 'median_rel_deviation' (of the first model), 'models' (the same per model),
-        'fsi' (the FSI column against the measurements), 'calibration'; for a materials fit 'C1', 'C2',
-        'C1_std', 'C2_std', 'residual_rms', 'iet_factor', 'material_at', 'master_file'.
+def load_input(source: str | Path | dict, context) -> LoadedCompare:
+    """The pipeline's load step: the file validated, the WLF fit done, and the fitk files its models' K come from
+    run (or answered from the run store) in the context's store.
 
     Raises
     ------
     CaseError
         Bad file or CSV (nothing is written).
-    SolverError
-        A failed fit or model solve, naming the row, the model and the solver's message (nothing is written).
     """
     from afms_cli.workflows.compare_exp.case import KFit
 
-    progress = progress or quiet
-    if jobs < 1:
-        raise CaseError(f"--jobs: must be >= 1, got {jobs}")
-    loaded = load_compare(source, runs_root, progress, run_fits=False)
+    jobs = context.options.get("jobs", 2)
+    runs_root = context.store.root
+    loaded = load_compare(source, runs_root, context.progress, run_fits=False)
     material = None
     if loaded.dma is not None:  # a few tens of ms: a bad DMA table fails before any fitk file is run
         try:
             material = _materials(loaded)
         except CaseError as error:
             raise CaseError(error.problems, source=error.source or loaded.origin) from None
-    store = RunStore(runs_root)
     if any(isinstance(model.K, KFit) for model in loaded.spec.models):
-        store.require_writable("fitk")  # the fit files run (or are answered) first
-        loaded = load_compare(source, runs_root, progress, jobs=jobs)
-    key = case_key("compare-exp", loaded.identity)
-    if (stored := stored_run(store, "compare-exp", key, force)) is not None:
-        return stored
-    store.require_writable("compare-exp")
+        context.store.require_writable("fitk")  # the fit files run (or are answered) first
+        loaded = load_compare(source, runs_root, context.progress, jobs=jobs)
+    loaded.material = material
+    return loaded
+
+
+def compute(loaded: LoadedCompare, context) -> Outcome:
+    """The pipeline's compute step: the materials fit's tables and every model solve of the experiments.
+
+    Raises
+    ------
+    SolverError
+        A failed fit or model solve, naming the row, the model and the solver's message (nothing is written).
+    """
     result, tables, texts, warnings = {}, {}, {}, []
+    material = loaded.material
     if material is not None:
-        progress(material["message"])
+        context.progress(material["message"])
         result.update(material["result"])
         tables.update(material["tables"])
         texts[MASTER_FILE] = material["master_text"]
         warnings += material["warnings"]
     if loaded.tasks:
-        partial = store.root / "compare-exp" / f".partial-{key}"  # each model solve, kept until the run is committed
-        if force:
-            shutil.rmtree(partial, ignore_errors=True)
-        try:
-            comparison = _compare(loaded, jobs, progress, partial)
-        except (SolverError, CaseError):  # a run that cannot succeed leaves nothing behind (an interrupt keeps it)
-            shutil.rmtree(partial, ignore_errors=True)
-            raise
+        partial = context.partial()  # each model solve, kept until the run is committed
+        comparison = _compare(loaded, context.options["jobs"], context.progress, partial)
         result.update(comparison["result"])
         tables.update(comparison["tables"])
         warnings += comparison["warnings"]
-    summary = {**summary_header("compare-exp", key, source), "warnings": warnings, "tables": sorted(tables),
-               "result": result}
-    normalised = {"title": loaded.spec.title, **loaded.identity}
-    written = write_run(store, "compare-exp", key, normalised, tables, summary, progress, force,
-                        case_file="compare.yaml", texts=texts)
-    shutil.rmtree(store.root / "compare-exp" / f".partial-{key}", ignore_errors=True)
-    return written
+    return Outcome(result=result, tables=tables, warnings=warnings, texts=texts)
 
 
 def _materials(loaded: LoadedCompare) -> dict:
@@ -628,7 +614,7 @@ def _run_tasks(tasks: list[Task], models: list[ModelBase], jobs: int, partial: P
                progress: Callable[[str], None] = quiet) -> list[dict]:
     """predict() over the tasks (joblib loky when jobs > 1; each answer kept in `partial`, so an interrupted
     run resumes); a failure names the row or curve and the model."""
-    from afms_cli.engine.pipeline import resumable_map
+    from afms_cli.engine.parallel import resumable_map
 
     commands = [models[task.model].command for task in tasks]
     if all(command == "beam1d" for command in commands):

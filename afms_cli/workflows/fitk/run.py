@@ -17,15 +17,15 @@ from __future__ import annotations
 import copy
 import hashlib
 import math
-import shutil
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Callable
 
 from afms_cli.errors import CaseError, SolverError
-from afms_cli.engine.pipeline import RunResult, quiet, resumable_map, stored_run, summary_header, table_column, write_run
-from afms_cli.engine.store import RunStore, case_key
+from afms_cli.engine.parallel import resumable_map
+from afms_cli.engine.pipeline import Outcome
+from afms_cli.engine.tables import table_column
 
 #: The K-formula file a fit writes into its run folder.
 REGRESSION_FILE = "regression.yaml"
@@ -53,10 +53,16 @@ class LoadedFit:
     K_start: float
     formula: dict | None
     k_points: dict | None  # {'columns': {name: list}, 'sets': list}
-    identity: dict
+    key_identity: dict
+    case_file: str = "fit.yaml"
+
+    def identity(self) -> dict:
+        """What keys the run: the fit file with its base case, FSI rows, formula and K points by content."""
+        return self.key_identity
 
     def normalised(self) -> dict:
-        return {"title": self.spec.title, **self.identity}
+        """What the run folder keeps as fit.yaml: the identity with the title."""
+        return {"title": self.spec.title, **self.key_identity}
 
 
 def load_fit(source: str | Path | dict) -> LoadedFit:
@@ -299,62 +305,31 @@ def _digest(trajectory) -> str | None:
 # ------------------------------------------------------------------------------------------- running
 
 
-def run_fitk(source: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
-             progress: Callable[[str], None] | None = None) -> RunResult:
-    """Run a fit file, or answer it from the run store.
+def load_input(source: str | Path | dict, context=None) -> LoadedFit:
+    """The pipeline's load step (engine.registry: fitk.load_input)."""
+    return load_fit(source)
 
-    Parameters
-    ----------
-    source : path or dict
-    runs_root : path
-    force : bool
-    jobs : int
-        Worker processes for the rows (joblib loky); 1 runs them in this process.
-    progress : callable, optional
 
-    Returns
-    -------
-    RunResult
-        result: 'fits' (list of {case, K, V_fsi_um_s, V_model_um_s, rel_error, solves, ...}),
-        'regression' (list of formulas), 'shared' (mode shared), 'regression_file'.
+def compute(loaded: LoadedFit, context) -> Outcome:
+    """The pipeline's compute step: every row fitted (resumable, in `jobs` workers), the shared K, the regressions.
 
     Raises
     ------
     CaseError
-        Bad fit file or FSI data (nothing is written).
+        Bad FSI data found while fitting.
     SolverError
         A K that cannot be found, or a bar2d solve that fails (nothing is written).
     """
-    progress = progress or quiet
-    if jobs < 1:
-        raise CaseError(f"--jobs: must be >= 1, got {jobs}")
-    loaded = load_fit(source)
-    key = case_key("fitk", loaded.identity)
-    store = RunStore(runs_root)
-    if (stored := stored_run(store, "fitk", key, force)) is not None:
-        return stored
-    store.require_writable("fitk")
-    started = time.perf_counter()
-    partial = store.root / "fitk" / f".partial-{key}"  # each fitted row, kept until the run is committed
-    if force:
-        shutil.rmtree(partial, ignore_errors=True)
-    try:
-        outcome = compute_fit(loaded, jobs, progress, partial)
-    except (SolverError, CaseError):  # a fit that cannot succeed leaves nothing behind (an interrupt keeps it)
-        shutil.rmtree(partial, ignore_errors=True)
-        raise
-    outcome["result"]["timing"] = {"jobs": jobs, "fit_s": time.perf_counter() - started}
     import yaml
 
-    summary = {**summary_header("fitk", key, source), "warnings": outcome["warnings"],
-               "tables": sorted(outcome["tables"]), "result": outcome["result"]}
+    jobs = context.options["jobs"]
+    started = time.perf_counter()
+    outcome = compute_fit(loaded, jobs, context.progress, context.partial())  # each fitted row, kept until committed
+    outcome["result"]["timing"] = {"jobs": jobs, "fit_s": time.perf_counter() - started}
     texts = {}
     if outcome["formulas"]:
         texts[REGRESSION_FILE] = yaml.safe_dump({"afms": "k-formulas", "formulas": outcome["formulas"]}, sort_keys=False)
-    result = write_run(store, "fitk", key, loaded.normalised(), outcome["tables"], summary, progress, force,
-                       case_file="fit.yaml", texts=texts)
-    shutil.rmtree(partial, ignore_errors=True)
-    return result
+    return Outcome(result=outcome["result"], tables=outcome["tables"], warnings=outcome["warnings"], texts=texts)
 
 
 def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], partial: Path | None = None) -> dict:

@@ -32,7 +32,7 @@ from typing import Any, ClassVar, Literal
 
 from pydantic import Field, TypeAdapter, ValidationError, model_validator
 
-from afms_cli.schema.common import Section
+from afms_cli.schema.section import Section
 from afms_cli.schema.section import Title
 from afms_cli.schema.quantities import LengthOrZero, Phase, number, quantity
 

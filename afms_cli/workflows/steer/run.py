@@ -13,11 +13,10 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 from afms_cli.errors import AfmsError, CaseError, SolverError
-from afms_cli.engine.pipeline import RunResult, quiet, stored_run, summary_header, write_run
-from afms_cli.engine.store import RunStore, case_key
+from afms_cli.engine.pipeline import Outcome
+from afms_cli.engine.tables import merge_warnings
 
 #: Actuation keys of the swimmer case that the steering replaces.
 REPLACED = ("force_x", "force_y", "torque", "target_y0a", "head_motion")
@@ -25,9 +24,20 @@ REPLACED = ("force_x", "force_y", "torque", "target_y0a", "head_motion")
 
 @dataclass(frozen=True)
 class LoadedSteer:
-    spec: object  # cases.steer.SteerFile
-    swimmer: object  # cases.bar2d.Bar2DCase
-    identity: dict
+    """A validated steering file and its swimmer (the swimmer's actuation replaced by the steering)."""
+
+    spec: object  # workflows.steer.case.SteerFile
+    swimmer: object  # models.bar2d.case.Bar2DCase
+    key_identity: dict
+    case_file: str = "steer.yaml"
+
+    def identity(self) -> dict:
+        """The normalised steering file with the swimmer's normalised case in place of its path."""
+        return self.key_identity
+
+    def normalised(self) -> dict:
+        """What the run folder keeps as steer.yaml: the identity with the title."""
+        return {"title": self.spec.title, **self.key_identity}
 
 
 def load_steer(source: str | Path | dict) -> LoadedSteer:
@@ -92,33 +102,20 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
     return LoadedSteer(spec, swimmer, identity)
 
 
-def run_steer(source: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
-              progress: Callable[[str], None] | None = None) -> RunResult:
-    """Run a steering file, or answer it from the run store.
+def load_input(source: str | Path | dict, context=None) -> LoadedSteer:
+    """The pipeline's load step (engine.registry: steer.load_input)."""
+    return load_steer(source)
 
-    Raises
-    ------
-    CaseError
-        Bad steering file (nothing is written).
-    SolverError
-        A failed integration, naming the swimmer's parameters (nothing is written).
-    """
+
+def compute(loaded: LoadedSteer, context) -> Outcome:
+    """The pipeline's compute step: the steered trajectory (SolverError naming the case if it fails)."""
     from afms_cli.workflows.steer.dynamics import solve
 
-    progress = progress or quiet
-    loaded = load_steer(source)
-    key = case_key("steer", loaded.identity)
-    store = RunStore(runs_root)
-    if (stored := stored_run(store, "steer", key, force)) is not None:
-        return stored
-    store.require_writable("steer")
     try:
-        result = solve(loaded.spec, loaded.swimmer, progress)
+        result = solve(loaded.spec, loaded.swimmer, context.progress)
     except AfmsError:
         raise
     except Exception as error:  # numerical failure: name the case
         raise SolverError(f"afms steer failed: {type(error).__name__}: {error}") from error
-    summary = {**summary_header("steer", key, source), "warnings": [dict(w.as_dict(), points=1) for w in result.warnings],
-               "tables": sorted(result.tables), "result": result.summary}
-    normalised = {"title": loaded.spec.title, **loaded.identity}
-    return write_run(store, "steer", key, normalised, result.tables, summary, progress, force, case_file="steer.yaml")
+    return Outcome(result=result.summary, tables=result.tables,
+                   warnings=merge_warnings(warning.as_dict() for warning in result.warnings))

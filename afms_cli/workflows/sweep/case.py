@@ -39,7 +39,7 @@ from afms_cli.inputs.validation import case_problems, format_validation_error, u
 from afms_cli.inputs.paths import check_path, json_at, scan_readback, set_path
 from afms_cli.inputs.references import read_one_case
 from afms_cli.inputs.files import read_yaml
-from afms_cli.schema.common import Section
+from afms_cli.schema.section import Section
 from afms_cli.schema.section import POINT_CONTEXT, Title
 from afms_cli.errors import CaseError
 

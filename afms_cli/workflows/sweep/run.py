@@ -28,20 +28,15 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from afms_cli.errors import AfmsError, CaseError, shorten
-from afms_cli.engine.registry import SOLVERS, case_models
-from afms_cli.engine.pipeline import RunResult, check_finite, draw_plots, quiet, quietly_closed, summary_header
-from afms_cli.engine.store import (
-    SUMMARY_FILE,
-    RunStore,
-    atomic_write_text,
-    case_key,
-    run_metadata,
-    write_arrow_table,
-    write_table,
-)
+from afms_cli.engine.registry import COMMANDS, ModelCommand, case_models, model_commands
+from afms_cli.engine.parallel import quietly_closed
+from afms_cli.engine.pipeline import Outcome as PipelineOutcome
+from afms_cli.engine.pipeline import RunResult
+from afms_cli.engine.progress import quiet
+from afms_cli.engine.store import RunStore, atomic_write_text, case_key, run_metadata, write_arrow_table
 
 #: Name of the sweep's table in its run folder.
 TABLE_FILE = "sweep.parquet"
@@ -78,81 +73,96 @@ class Execution:
     scheduler: str | None = None
 
 
-def run_sweep(source: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False,
-              execution: Execution = Execution(), progress: Callable[[str], None] | None = None) -> RunResult:
-    """Run a sweep file, resume it, or answer it from the run store.
+@dataclass(frozen=True)
+class LoadedSweep:
+    """A validated sweep file (workflows.sweep.case.Sweep) and how its chunks are executed."""
 
-    Parameters
-    ----------
-    source : path or dict
-        The sweep file (or its mapping).
-    runs_root : path
-    force : bool
-        Recompute every point (stored chunks are discarded).
-    execution : Execution
-    progress : callable, optional
-        Receives messages; a progress bar goes to stderr when progress is given.
+    sweep: Any
+    execution: Execution
+    case_file: str = "case.yaml"
 
-    Returns
-    -------
-    RunResult
-        Its result carries 'points', 'points_computed', 'points_cached', 'points_failed', 'table'
-        and, for an optimisation, 'optimum'.
+    def identity(self) -> dict:
+        """The run folder's identity: the points and the reports (the points alone key the chunks)."""
+        return self.sweep.identity(with_reports=True)
+
+    def normalised(self) -> dict:
+        """The normalised sweep file (itself a valid sweep file)."""
+        return self.sweep.normalised()
+
+
+def load_input(source: str | Path | dict, context) -> LoadedSweep:
+    """The pipeline's load step: the sweep file validated, the execution options checked.
 
     Raises
     ------
     CaseError
-        Bad sweep file or options, an unwritable run store, an unreachable Dask scheduler (nothing is written).
+        Bad sweep file or options (nothing is written).
     """
     from afms_cli.workflows.sweep.case import load_sweep
 
-    progress = progress or quiet
+    execution = Execution(**context.options)
     if execution.backend not in BACKENDS:
-        raise CaseError(f"--backend: must be one of {', '.join(BACKENDS)}, got {execution.backend!r}")
-    if execution.jobs < 1:
-        raise CaseError(f"--jobs: must be >= 1, got {execution.jobs}")
+        raise CaseError(f"backend (--backend): must be one of {', '.join(BACKENDS)}, got {execution.backend!r}")
     if execution.backend == "dask" and not execution.scheduler:
         raise CaseError("--backend dask needs --scheduler ADDRESS (the Dask scheduler, e.g. tcp://host:8786)")
-    sweep = load_sweep(source, _case_model, _ignored_sections, _result_keys, others=case_models)
-    points_key = case_key("sweep", sweep.identity())  # the points: chunks, lock, the table
-    key = case_key("sweep", sweep.identity(with_reports=True))  # the run folder: points and reports
-    store = RunStore(runs_root)
-    existing = store.find("sweep", key)
-    if existing is not None and not force:
-        return _answer(store, existing, key, computed=0, cached=True)
-    store.require_writable("sweep")
-    folder = store.root / "sweep"
-    with _executor(execution) as executor:  # connects to Dask first: a failure there writes nothing
-        (folder / ".locks").mkdir(parents=True, exist_ok=True)
-        with _exclusive(folder / ".locks" / points_key, progress):
-            partial = folder / f".partial-{points_key}"
-            existing = store.find("sweep", key)
-            if existing is not None and not force:  # another process finished it while we waited
-                _remove_partial(partial)
-                return _answer(store, existing, key, computed=0, cached=True)
-            _remove_stale_staging(folder, key)
-            if force:
-                _remove_partial(partial)
-            metadata = run_metadata("sweep", key, sweep.normalised())
-            started = time.perf_counter()
-            reused = None if force else _finished_points(store, points_key)
-            if reused is not None:  # the same points with other reports: re-report the stored table
-                progress(f"the points are stored in {reused}; drawing the reports again")
-                outcome = _reuse(reused)
-            else:
-                partial.mkdir(exist_ok=True)
-                if sweep.optimisation is not None:
-                    from afms_cli.workflows.sweep.optimise import optimise
+    return LoadedSweep(load_sweep(source, _case_model, _ignored_sections, _result_keys, others=case_models), execution)
 
-                    outcome = optimise(sweep, partial, metadata, executor, progress)
-                else:
-                    outcome = _run_points(sweep, partial, metadata, executor, progress)
-            outcome.extra.setdefault("result", {})["timing"] = {
-                "jobs": execution.jobs if execution.backend == "loky" else None, "backend": execution.backend,
-                "points_s": time.perf_counter() - started}
-            final = _finish(sweep, key, store, partial, metadata, outcome, source, force, progress)
-            atomic_write_text(_points_index(store, points_key), final.name)
-    return _answer(store, final, key, computed=outcome.computed, cached=False)
+
+def compute(loaded: LoadedSweep, context) -> PipelineOutcome:
+    """The pipeline's compute step: every point in chunks (resumed from the partial folder), or the optimisation.
+
+    One process at a time computes a given sweep (a file lock, held until the pipeline has written the run);
+    a second one waits and is answered by the first's run folder.
+
+    Raises
+    ------
+    CaseError
+        An unreachable Dask scheduler (nothing is written).
+    """
+    sweep, execution, store, key, progress = loaded.sweep, loaded.execution, context.store, context.key, context.progress
+    points_key = case_key("sweep", sweep.identity())  # the points: chunks, lock, the table
+    folder = store.root / "sweep"
+    executor = context.resources.enter_context(_executor(execution))  # connects to Dask first: a failure writes nothing
+    (folder / ".locks").mkdir(parents=True, exist_ok=True)
+    context.resources.enter_context(_exclusive(folder / ".locks" / points_key, progress))
+    partial = context.partial(points_key, keep_on_failure=True)
+    existing = store.find("sweep", key)
+    if existing is not None and not context.force:  # another process finished it while we waited
+        return PipelineOutcome(result={}, answered_by=existing)
+    _remove_stale_staging(folder, key)
+    metadata = run_metadata("sweep", key, sweep.normalised())
+    started = time.perf_counter()
+    reused = None if context.force else _finished_points(store, points_key)
+    if reused is not None:  # the same points with other reports: re-report the stored table
+        progress(f"the points are stored in {reused}; drawing the reports again")
+        outcome = _reuse(reused)
+    else:
+        partial.mkdir(exist_ok=True)
+        if sweep.optimisation is not None:
+            from afms_cli.workflows.sweep.optimise import optimise
+
+            outcome = optimise(sweep, partial, metadata, executor, progress)
+        else:
+            outcome = _run_points(sweep, partial, metadata, executor, progress)
+    outcome.extra.setdefault("result", {})["timing"] = {
+        "jobs": execution.jobs if execution.backend == "loky" else None, "backend": execution.backend,
+        "points_s": time.perf_counter() - started}
+    context.after_commit.append(lambda final: atomic_write_text(_points_index(store, points_key), final.name))
+    return _finished(sweep, outcome, progress)
+
+
+def present(result: RunResult, reported: dict | None) -> RunResult:
+    """The answer as `afms sweep` gives it: how many points were computed now and stored before, the table's path.
+
+    These describe this call, not the run, so they are not in summary.json (`reported` is None for a cached
+    answer: nothing was computed now).
+    """
+    computed = (reported or {}).get("points_computed", 0)
+    answer = dict(result.result)
+    answer["points_computed"] = computed
+    answer["points_cached"] = answer["points"] - computed
+    answer["table"] = str(result.run_dir / TABLE_FILE)
+    return RunResult(result.command, result.run_dir, result.cached, result.case_hash, {**result.summary, "result": answer})
 
 
 def _points_index(store: RunStore, points_key: str) -> Path:
@@ -218,7 +228,7 @@ def _run_points(sweep, partial: Path, metadata: dict, executor, progress) -> Out
     import pyarrow.parquet as pq
 
     n = sweep.n_points
-    entry = SOLVERS[sweep.command]
+    entry = COMMANDS[sweep.command]
     plan = _block_plan(entry, sweep, progress)
     size = _chunk_size(sweep, plan is not None)
     chunks = [(index, start, min(n, start + size)) for index, start in enumerate(range(0, n, size))]
@@ -334,7 +344,7 @@ def _block_plan(entry, sweep, progress):
             return None
         probe[axis.parameter] = np.asarray(axis.values, dtype=float)[index]
     try:
-        plan = entry.load("plan_block")(sweep.base, probe)
+        plan = entry.resolve("plan_block")(sweep.base, probe)
     except Exception as error:  # noqa: BLE001 - the point route still works; say why the block route does not
         progress(f"block route unavailable ({type(error).__name__}: {error}); solving one case at a time")
         return None
@@ -437,9 +447,9 @@ class BlockFailure:
 
 def _block_task(command: str, plan, columns: dict):
     """Worker: a chunk through the solver's block route (a BlockFailure if it raises)."""
-    entry = SOLVERS[command]
+    entry = COMMANDS[command]
     try:
-        return entry.load("solve_block")(plan, columns)
+        return entry.resolve("solve_block")(plan, columns)
     except Exception as error:  # noqa: BLE001 - reported, and the chunk is redone point by point
         return BlockFailure(f"{type(error).__name__}: {error}")
 
@@ -451,9 +461,9 @@ def _point_task(command: str, base_raw: dict, overrides: list[dict]) -> list[dic
     from afms_cli.inputs.paths import set_path
     from afms_cli.inputs.validation import format_validation_error
 
-    entry = SOLVERS[command]
-    model_cls = entry.load("case_model")
-    solve_point = entry.load("solve_point")
+    entry = COMMANDS[command]
+    model_cls = entry.resolve("case_model")
+    solve_point = entry.resolve("solve_point")
     rows = []
     for point in overrides:
         raw = copy.deepcopy(base_raw)
@@ -571,9 +581,8 @@ class _executor:
 # ------------------------------------------------------------------------------------------ finishing
 
 
-def _finish(sweep, key: str, store: RunStore, partial: Path, metadata: dict, outcome: Outcome, source,
-            force: bool, progress) -> Path:
-    """Write the run folder (table, summary, plots) from the finished points; remove the partial folder."""
+def _finished(sweep, outcome: Outcome, progress) -> PipelineOutcome:
+    """The run folder's contents from the finished points: the table (with the axes' units), reports, warnings."""
     from afms_cli.workflows.sweep.report import reductions
 
     table = outcome.table
@@ -583,29 +592,22 @@ def _finish(sweep, key: str, store: RunStore, partial: Path, metadata: dict, out
     except Exception as error:  # noqa: BLE001 - a reduction that cannot be made is reported, the table is kept
         result["reports"] = [{"problem": f"{type(error).__name__}: {error}"}]
         progress(f"warning: the reports could not be reduced ({type(error).__name__}: {error})")
-    check_finite(result, "sweep")
-    summary = {
-        **summary_header("sweep", key, source),
-        "warnings": _warnings(table, outcome.messages) + _empty_reports(sweep, table),
-        "tables": sorted([TABLE_FILE.removesuffix(".parquet"), *outcome.extra.get("tables", {}).keys()]),
-        "result": result,
-    }
     units = {axis.parameter: axis.unit for axis in sweep.axes} | {p.parameter: p.unit for p in sweep.parameters}
-    table_metadata = {**metadata, "afms.units": json.dumps(units)}
-    with store.staging("sweep", key) as staged:
-        import yaml
+    with_units = {"afms.units": json.dumps(units)}
+    tables = {TABLE_FILE.removesuffix(".parquet"): table.replace_schema_metadata(with_units)}
+    for name, columns in outcome.extra.get("tables", {}).items():
+        tables[name] = _arrow(columns).replace_schema_metadata(with_units)
+    return PipelineOutcome(result=result, tables=tables,
+                           warnings=_warnings(table, outcome.messages) + _empty_reports(sweep, table),
+                           texts=dict(outcome.extra.get("files", {})), reported={"points_computed": outcome.computed})
 
-        atomic_write_text(staged / "case.yaml", yaml.safe_dump(sweep.normalised(), sort_keys=False, allow_unicode=True))
-        write_arrow_table(staged / TABLE_FILE, table, table_metadata)
-        for name, columns in outcome.extra.get("tables", {}).items():
-            write_table(staged / f"{name}.parquet", columns, table_metadata)
-        for name, text in outcome.extra.get("files", {}).items():
-            atomic_write_text(staged / name, text)
-        summary["plots"] = draw_plots(SOLVERS["sweep"], staged, summary, progress)
-        atomic_write_text(staged / SUMMARY_FILE, json.dumps(summary, indent=1, allow_nan=False))
-        final = store.commit(staged, "sweep", key, replace=force)
-    _remove_partial(partial)
-    return final
+
+def _arrow(columns: dict):
+    """A table given as columns (name -> list or array) as a pyarrow.Table."""
+    import pyarrow as pa
+
+    return pa.table({name: pa.array(list(values) if isinstance(values, (list, tuple)) else values)
+                     for name, values in columns.items()})
 
 
 def _result(sweep, table, outcome: Outcome) -> dict:
@@ -661,37 +663,25 @@ def _empty_reports(sweep, table) -> list[dict]:
              "(a result only some cases report), so nothing is drawn", "points": table.num_rows}]
 
 
-def _answer(store: RunStore, folder: Path, key: str, computed: int, cached: bool) -> RunResult:
-    summary = store.read_summary(folder)
-    result = dict(summary["result"])
-    result["points_computed"] = computed
-    result["points_cached"] = result["points"] - computed
-    result["table"] = str(folder / TABLE_FILE)
-    summary = {**summary, "result": result}
-    return RunResult("sweep", folder, cached, key, summary)
-
-
 # --------------------------------------------------------------------------------------------- helpers
 
 
 def _case_model(command: str):
-    entry = SOLVERS.get(command)
-    if entry is None or command == "sweep":
-        known = ", ".join(name for name, e in SOLVERS.items() if e.solve_point)
+    entry = COMMANDS.get(command)
+    if entry is None:
+        known = ", ".join(model_commands())
         raise CaseError(f"command: '{command}' is not a solver a sweep can run (built: {known})")
-    if not entry.built:
-        raise CaseError(f"command: afms {command} is not built yet (issue #{entry.issue})")
-    if entry.case_model is None:
+    if not isinstance(entry, ModelCommand):
         raise CaseError(f"command: afms {command} runs its own file, not a case a sweep can vary")
-    return entry.load("case_model")
+    return entry.resolve("case_model")
 
 
 def _result_keys(command: str) -> tuple[str, ...]:
-    return SOLVERS[command].result_keys
+    return COMMANDS[command].result_keys
 
 
 def _ignored_sections(command: str) -> tuple[str, ...]:
-    return SOLVERS[command].ignored_sections
+    return COMMANDS[command].ignored_sections
 
 
 
