@@ -53,7 +53,7 @@ def best_of(function, runs: int = 5) -> float:
 def main() -> None:
     from afms_cli.inputs import files as reading
     from afms_cli.inputs.expand import load_case
-    from afms_cli.engine.registry import SOLVERS
+    from afms_cli.engine.registry import COMMANDS
     from afms_cli.models.base import plausibility_warnings
 
     print(f"machine: {machine()}")
@@ -81,7 +81,7 @@ def main() -> None:
         python_time = best_of(lambda: yaml.load(text, Loader=python_loader), runs=2)
         print(f"reading {size / 2**20:.2f} MiB of YAML (60,000 values): afms (libyaml {yaml.__with_libyaml__}, "
               f"with its checks) {c_time:.3f} s; PyYAML's pure-Python SafeLoader {python_time:.3f} s")
-        case = load_case(REPO / "configs" / "fig4-3.yaml", SOLVERS["bar2d"].load("case_model")).points[0].case
+        case = load_case(REPO / "configs" / "fig4-3.yaml", COMMANDS["bar2d"].resolve("case_model")).points[0].case
         walk = best_of(lambda: plausibility_warnings(case), runs=50)
         print(f"plausibility walk of the fig4-3 bar2d case: {walk * 1e3:.3f} ms")
 

@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _machine import machine  # noqa: E402
 
 from afms_cli.inputs.expand import load_case
-from afms_cli.schema.common import Beam1DCase  # noqa: E402
+from afms_cli.models.beam1d.case import Beam1DCase
 from afms_cli.models.beam1d import solve as beam1d  # noqa: E402
 from afms_cli.models.beam1d.peaks import locate_peaks  # noqa: E402
 

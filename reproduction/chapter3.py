@@ -17,7 +17,7 @@ sys.path.insert(0, str(REPO))
 
 from afms_cli import api  # noqa: E402
 from afms_cli.inputs.expand import load_case
-from afms_cli.schema.common import Beam1DCase  # noqa: E402
+from afms_cli.models.beam1d.case import Beam1DCase
 from afms_cli.physics import cantilever, propulsion, uniform  # noqa: E402
 from afms_cli.physics.acoustics import pressure_from_intensity  # noqa: E402
 from afms_cli.models.beam1d import solve as beam1d  # noqa: E402

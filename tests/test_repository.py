@@ -101,6 +101,6 @@ def test_the_code_digest_covers_every_module_that_computes_results():
             for module in (name.removeprefix("afms_cli.").replace(".", "/") + ".py",
                            name.removeprefix("afms_cli.").replace(".", "/") + "/__init__.py"):
                 if (name.startswith("afms_cli.") and (package / module).is_file()
-                        and module not in ("errors.py", "engine/provenance.py", "plotting.py")
-                        and not module.endswith(("plot.py", "__init__.py"))):
+                        and module not in ("errors.py", "engine/provenance.py", "engine/progress.py", "plotting.py")
+                        and not module.endswith(("plot.py", "describe.py", "__init__.py"))):
                     assert module in hashed, f"{relative} imports {name}, which is not in provenance.RESULT_MODULES"

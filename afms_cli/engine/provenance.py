@@ -16,8 +16,8 @@ from pathlib import Path
 RESULT_MODULES = ("physics/*.py", "schema/*.py", "inputs/*.py", "models/*.py", "models/*/*.py",
                   "workflows/*/*.py", "units.py", "engine/pipeline.py", "engine/points.py", "engine/tables.py",
                   "engine/parallel.py", "engine/store.py", "engine/registry.py")
-#: File names never hashed, wherever they are.
-EXCLUDED_NAMES = ("plot.py",)
+#: File names never hashed, wherever they are: drawing and printing change no result.
+EXCLUDED_NAMES = ("plot.py", "describe.py")
 
 
 @functools.lru_cache(maxsize=1)
