@@ -1,37 +1,13 @@
-"""Shared fixtures, seeds and tolerances of the test suite."""
+"""Shared fixtures of the test suite (helpers, seeds and swimmers are in tests/helpers.py)."""
 
 from __future__ import annotations
 
 import copy
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-#: Seed of every random test.
-SEED = 20261214
-
-REPO = Path(__file__).resolve().parents[1]
-CONFIGS = REPO / "configs"
-
-#: A small, fast dimensional case (the Table 3-3 initial swimmer at one frequency).
-INITIAL_SWIMMER = {
-    "fluid": {"viscosity": "0.02 Pa*s"},
-    "head": {"radius": "25 um"},
-    "flagellum": {"length": "250 um", "diameter_ratio": 0.1},
-    "material": {"youngs_modulus": "200 MPa", "density": "1200 kg/m^3", "loss_factor": 0},
-    "actuation": {"frequency": "1.94 MHz", "pressure": "60 kPa", "head_motion": "droplet-phi90"},
-    "numerics": {"modes": 16},
-}
-
-#: The Sec 3.9 swimmer (tapered, non-resonant).
-SEC39_SWIMMER = {
-    "fluid": {"viscosity": "1 Pa*s"},
-    "head": {"radius": "25 um"},
-    "flagellum": {"length": "180 um", "diameter": "25 um", "taper": 0.9, "taper_power": 1},
-    "material": {"youngs_modulus": "10 MPa", "density": "1200 kg/m^3", "loss_factor": 5},
-    "actuation": {"frequency": "4600 Hz", "head_motion": {"y0a": "12 um", "theta0a": "0 rad", "phi_h": "180 deg"}},
-}
+from tests.helpers import INITIAL_SWIMMER, SEC39_SWIMMER, SEED
 
 
 @pytest.fixture
@@ -40,13 +16,6 @@ def app():
     from afms_cli.cli import build_app
 
     return build_app()
-
-
-def invoke(app, *args):
-    """Run the CLI in-process (typer's CliRunner) with the arguments as strings."""
-    from typer.testing import CliRunner
-
-    return CliRunner().invoke(app, [str(a) for a in args])
 
 
 @pytest.fixture
@@ -62,11 +31,3 @@ def initial_case():
 @pytest.fixture
 def sec39_case():
     return copy.deepcopy(SEC39_SWIMMER)
-
-
-def validated(raw: dict):
-    """The single validated Beam1DCase of a raw mapping."""
-    from afms_cli.inputs.expand import load_case
-    from afms_cli.models.beam1d.case import Beam1DCase
-
-    return load_case(raw, Beam1DCase).points[0].case

@@ -8,7 +8,7 @@ import pytest
 
 from afms_cli.inputs.expand import load_case
 from afms_cli.engine.registry import COMMANDS
-from tests.conftest import CONFIGS, REPO
+from tests.helpers import CONFIGS, REPO
 
 MAKE_LINE = re.compile(r"^\t\$\(AFMS\) (\S+) (configs/\S+\.yaml)$", re.MULTILINE)
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from afms_cli import api
-from tests.conftest import CONFIGS
+from tests.helpers import CONFIGS
 
 pytestmark = pytest.mark.slow
 

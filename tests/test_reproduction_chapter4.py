@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from afms_cli import api
-from tests.conftest import CONFIGS
+from tests.helpers import CONFIGS
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,7 @@ Three rules, each a test that reports every offence at once:
 - no module imports or uses another module's underscore name (`from m import _x`, `m._x`);
 - every import follows the layer rules of LAYERS (written down in the README's "Where things live").
 
-`python -m pytest tests/test_architecture.py -v` prints the counts (0 cycles, 0 private imports).
+`python -m pytest tests/engine/test_architecture.py -v -s` prints the counts (0 cycles, 0 private imports).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-PACKAGE = Path(__file__).resolve().parents[1] / "afms_cli"
+PACKAGE = Path(__file__).resolve().parents[2] / "afms_cli"
 
 
 @dataclass

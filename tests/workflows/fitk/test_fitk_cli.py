@@ -9,8 +9,8 @@ import json
 import pytest
 import yaml
 
-from tests.conftest import CONFIGS, invoke
-from tests.test_fitk import CHEAP, COLUMNS
+from tests.helpers import CONFIGS, invoke
+from tests.workflows.fitk.test_fitk import CHEAP, COLUMNS
 
 #: V_ave of CHEAP at K = 2.5 is about 190 um/s; 200 um/s needs a slightly larger K.
 HEADER = "case,L_um,f_Hz,Fa_uN,V_ave_um_s\n"

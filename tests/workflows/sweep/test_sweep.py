@@ -15,13 +15,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-import yaml
 from typer.testing import CliRunner
 
 from afms_cli import api
 from afms_cli.cli import build_app
 from afms_cli.errors import CaseError, SolverError
-from tests.conftest import INITIAL_SWIMMER, REPO, SEED
+from tests.helpers import INITIAL_SWIMMER, REPO, SEED
+from tests.helpers import write_yaml as write
 
 GROUPS = {"Sp": 5, "omega_ns": 298, "gamma": 0, "xi0a": 1e-4, "theta0a": 1e-4, "phi_h": "180 deg"}
 
@@ -38,12 +38,6 @@ def grid_sweep(**extra) -> dict:
     }
     sweep.update(extra)
     return sweep
-
-
-def write(tmp_path: Path, sweep: dict, name: str = "sweep.yaml") -> Path:
-    path = tmp_path / name
-    path.write_text(yaml.safe_dump(sweep, sort_keys=False))
-    return path
 
 
 def table_of(run) -> pd.DataFrame:

@@ -16,8 +16,8 @@ from afms_cli.inputs.expand import load_case
 from afms_cli.models.beam1d.case import Beam1DCase
 from afms_cli.errors import CaseError
 from afms_cli.units import NORMALISED_DIGITS
-from tests.conftest import CONFIGS, SEC39_SWIMMER
-from tests.test_fitk import CHEAP
+from tests.helpers import CONFIGS, SEC39_SWIMMER
+from tests.workflows.fitk.test_fitk import CHEAP
 
 MASTER = CONFIGS / "materials" / "phrozen.master.yaml"
 #: A derived material value is rounded to the case's 12 significant digits (<= 5e-12 relative): twice that.

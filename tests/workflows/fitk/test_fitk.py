@@ -17,8 +17,8 @@ from afms_cli.inputs.expand import load_case
 from afms_cli.errors import CaseError, SolverError
 from afms_cli.physics import k_formulas
 from afms_cli.workflows.fitk import fit as fitk
-from tests.conftest import CONFIGS
-from tests.test_bar2d import UNIFORM_HEADLESS
+from tests.helpers import CONFIGS
+from tests.models.bar2d.test_bar2d import UNIFORM_HEADLESS
 
 #: A cheap uniform headless swimmer (Sec 4.2's, coarse): ~0.03 s per bar2d integration.
 CHEAP = {**copy.deepcopy(UNIFORM_HEADLESS), "drag": {"model": "crft", "K": 2.5},

@@ -380,7 +380,7 @@ def test_bar_joint_velocity_converges_to_beam1d_massless_with_N():
     """Head heave prescribed (Eq 3.18), small amplitude, classical RFT: the bar-joint velocity tends to the
     1D massless beam's (Chapter 3), its error falling with the number of bars."""
     from afms_cli.models.beam1d.solve import solve_point as beam1d_point
-    from tests.conftest import validated
+    from tests.helpers import validated
 
     beam = {
         "fluid": {"viscosity": "1 Pa*s"},

@@ -8,20 +8,14 @@ import json
 
 import numpy as np
 import pytest
-import yaml
 
-from tests.conftest import invoke
-from tests.test_bar2d import UNIFORM_HEADLESS
+from tests.helpers import invoke
+from tests.helpers import write_yaml as write
+from tests.models.bar2d.test_bar2d import UNIFORM_HEADLESS
 
 SMALL = copy.deepcopy(UNIFORM_HEADLESS)
 SMALL["numerics"] = {"bars": 6, "periods": 4, "velocity_periods": 2}
 SMALL["actuation"] = {"frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN", "phase": "0 deg"}, "target_y0a": "20 um"}
-
-
-def write(tmp_path, raw, name="case.yaml"):
-    path = tmp_path / name
-    path.write_text(yaml.safe_dump(raw))
-    return path
 
 
 def test_bar2d_json_keys_run_folder_and_cache(tmp_path, app):

@@ -26,8 +26,8 @@ import yaml
 
 from afms_cli import api
 from afms_cli.engine.registry import COMMANDS
-from tests.conftest import CONFIGS, INITIAL_SWIMMER, SEC39_SWIMMER, SEED
-from tests.test_compare_exp import synthetic_dma
+from tests.helpers import CONFIGS, INITIAL_SWIMMER, SEC39_SWIMMER, SEED
+from tests.workflows.compare_exp.test_compare_exp import synthetic_dma
 
 #: The commands that draw plots.
 PLOTTING = sorted(name for name, entry in COMMANDS.items() if entry.plot)

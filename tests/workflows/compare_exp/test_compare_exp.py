@@ -13,8 +13,8 @@ import yaml
 from afms_cli import api
 from afms_cli.errors import CaseError, SolverError
 from afms_cli.workflows.compare_exp.calibration import deviation_statistics, fit_calibration, relative_deviation
-from tests.conftest import CONFIGS, SEC39_SWIMMER, invoke
-from tests.test_fitk import CHEAP
+from tests.helpers import CONFIGS, SEC39_SWIMMER, invoke
+from tests.workflows.fitk.test_fitk import CHEAP
 
 ROWS = "case,swimmer,f_Hz,y0a_um,V_ave_um_s,V_fsi_um_s\nA12,s,4600,12,220,234.26\nA19,s,4600,19,380,595.48\n"
 DMA_HEADER = "T_C,f_Hz,E_storage_Pa,tan_delta\n"

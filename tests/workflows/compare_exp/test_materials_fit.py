@@ -18,7 +18,7 @@ from afms_cli.physics.viscoelastic import (
     wlf_log_shift,
 )
 from afms_cli.workflows.compare_exp.wlf import MasterCurveFit, fit_master_curves, iet_factor
-from tests.conftest import SEED
+from tests.helpers import SEED
 
 #: Reference temperature of both resins, degC (Sec 5.2).
 T0 = 25.0

@@ -7,7 +7,7 @@ import pytest
 
 from afms_cli.models.beam1d import solve as beam1d
 from afms_cli.models.beam1d.peaks import locate_peaks
-from tests.conftest import validated
+from tests.helpers import validated
 
 
 def test_lorentzian_peaks_and_widths_are_exact_even_on_a_coarse_grid():

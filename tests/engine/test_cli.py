@@ -7,48 +7,25 @@ import sys
 
 import pyarrow.parquet as pq
 import pytest
-import yaml
-from typer.testing import CliRunner
 
-from afms_cli.cli import build_app
 from afms_cli.engine.registry import COMMANDS
-from tests.conftest import CONFIGS
+from tests.helpers import CONFIGS, invoke, write_yaml
 
 DESIGN_CARD_COMMANDS = ["head", "beam1d", "sweep", "fitk", "bar2d", "steer", "compare-exp"]
 
 
-@pytest.fixture
-def runner():
-    return CliRunner()
-
-
-@pytest.fixture
-def app():
-    return build_app()
-
-
-def invoke(runner, app, *args):
-    return runner.invoke(app, [str(a) for a in args])
-
-
-def write_case(tmp_path, raw, name="case.yaml"):
-    path = tmp_path / name
-    path.write_text(yaml.safe_dump(raw))
-    return path
-
-
-def test_help_lists_the_seven_commands(runner, app):
-    result = invoke(runner, app, "--help")
+def test_help_lists_the_seven_commands(app):
+    result = invoke(app, "--help")
     assert result.exit_code == 0
     for name in DESIGN_CARD_COMMANDS:
         assert name in result.output
     assert set(COMMANDS) == set(DESIGN_CARD_COMMANDS)
 
 
-def test_beam1d_runs_then_answers_from_the_store(runner, app, tmp_path, initial_case):
-    case = write_case(tmp_path, initial_case)
+def test_beam1d_runs_then_answers_from_the_store(app, tmp_path, initial_case):
+    case = write_yaml(tmp_path, initial_case)
     runs = tmp_path / "runs"
-    first = invoke(runner, app, "beam1d", case, "--json", "--runs", runs)
+    first = invoke(app, "beam1d", case, "--json", "--runs", runs)
     assert first.exit_code == 0, first.output
     payload = json.loads(first.stdout)
     for key in ("run_dir", "cached", "case_hash", "v_um_s", "V_cs", "c_bar", "efficiency", "Sp", "omega_ns"):
@@ -59,35 +36,35 @@ def test_beam1d_runs_then_answers_from_the_store(runner, app, tmp_path, initial_
     assert {"case.yaml", "summary.json", "profile.parquet", "profile.png"} <= files
     metadata = pq.read_schema(os.path.join(run_dir, "profile.parquet")).metadata
     assert json.loads(metadata[b"afms.case"])["flagellum"]["length"] == "0.00025 m"
-    second = invoke(runner, app, "beam1d", case, "--json", "--runs", runs)
+    second = invoke(app, "beam1d", case, "--json", "--runs", runs)
     again = json.loads(second.stdout)
     assert again["cached"] is True and again["case_hash"] == payload["case_hash"]
     assert again["v_um_s"] == payload["v_um_s"]
-    forced = json.loads(invoke(runner, app, "beam1d", case, "--json", "--force", "--runs", runs).stdout)
+    forced = json.loads(invoke(app, "beam1d", case, "--json", "--force", "--runs", runs).stdout)
     assert forced["cached"] is False and forced["v_um_s"] == payload["v_um_s"]
 
 
-def test_normalised_case_yaml_reruns_into_the_same_folder(runner, app, tmp_path):
+def test_normalised_case_yaml_reruns_into_the_same_folder(app, tmp_path):
     """case.yaml of a run is itself a case file whose key is the run's key (normalisation is idempotent)."""
     runs = tmp_path / "runs"
-    first = json.loads(invoke(runner, app, "beam1d", CONFIGS / "fig3-30-model.yaml", "--json", "--runs", runs).stdout)
-    again = json.loads(invoke(runner, app, "beam1d", os.path.join(first["run_dir"], "case.yaml"), "--json",
+    first = json.loads(invoke(app, "beam1d", CONFIGS / "fig3-30-model.yaml", "--json", "--runs", runs).stdout)
+    again = json.loads(invoke(app, "beam1d", os.path.join(first["run_dir"], "case.yaml"), "--json",
                               "--runs", runs).stdout)
     assert again["cached"] is True and again["case_hash"] == first["case_hash"]
     assert len(first["points"]) == 62
 
 
-def test_json_mode_prints_only_json_on_stdout(runner, app, tmp_path, sec39_case):
-    case = write_case(tmp_path, sec39_case)
-    result = invoke(runner, app, "beam1d", case, "--json", "--runs", tmp_path / "runs")
+def test_json_mode_prints_only_json_on_stdout(app, tmp_path, sec39_case):
+    case = write_yaml(tmp_path, sec39_case)
+    result = invoke(app, "beam1d", case, "--json", "--runs", tmp_path / "runs")
     assert result.exit_code == 0
     json.loads(result.stdout)  # one object, nothing else
     assert "warning: [rft_slenderness]" in result.stderr  # d/L = 0.139 > 0.1: runs, with a warning
 
 
-def test_warning_is_recorded_in_summary(runner, app, tmp_path, sec39_case):
-    case = write_case(tmp_path, sec39_case)
-    payload = json.loads(invoke(runner, app, "beam1d", case, "--json", "--runs", tmp_path / "runs").stdout)
+def test_warning_is_recorded_in_summary(app, tmp_path, sec39_case):
+    case = write_yaml(tmp_path, sec39_case)
+    payload = json.loads(invoke(app, "beam1d", case, "--json", "--runs", tmp_path / "runs").stdout)
     summary = json.loads(open(os.path.join(payload["run_dir"], "summary.json")).read())
     assert [w["bound"] for w in summary["warnings"]] == ["rft_slenderness"]
 
@@ -98,11 +75,11 @@ def test_warning_is_recorded_in_summary(runner, app, tmp_path, sec39_case):
     (lambda raw: raw["fluid"].update(viscosity="2 MHz"), "fluid.viscosity: expected a viscosity"),
     (lambda raw: raw.update(extra={}), "extra: unknown key"),
 ])
-def test_bad_input_exits_2_with_one_line_and_writes_nothing(runner, app, tmp_path, initial_case, mutate, fragment):
+def test_bad_input_exits_2_with_one_line_and_writes_nothing(app, tmp_path, initial_case, mutate, fragment):
     mutate(initial_case)
-    case = write_case(tmp_path, initial_case)
+    case = write_yaml(tmp_path, initial_case)
     runs = tmp_path / "runs"
-    result = invoke(runner, app, "beam1d", case, "--json", "--runs", runs)
+    result = invoke(app, "beam1d", case, "--json", "--runs", runs)
     assert result.exit_code == 2
     assert result.stdout == ""
     lines = result.stderr.strip().splitlines()
@@ -110,14 +87,14 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(runner, app, tmp_pat
     assert not runs.exists()
 
 
-def test_missing_file_exits_2(runner, app, tmp_path):
-    result = invoke(runner, app, "beam1d", tmp_path / "nope.yaml", "--runs", tmp_path / "runs")
+def test_missing_file_exits_2(app, tmp_path):
+    result = invoke(app, "beam1d", tmp_path / "nope.yaml", "--runs", tmp_path / "runs")
     assert result.exit_code == 2
     assert "cannot read the case file" in result.stderr
 
 
-def test_head_json_keys(runner, app, tmp_path):
-    result = invoke(runner, app, "head", CONFIGS / "table3-1.yaml", "--json", "--runs", tmp_path / "runs")
+def test_head_json_keys(app, tmp_path):
+    result = invoke(app, "head", CONFIGS / "table3-1.yaml", "--json", "--runs", tmp_path / "runs")
     assert result.exit_code == 0, result.output
     payload = json.loads(result.stdout)
     for key in ("p_Pa", "y0a_m", "theta0a_rad", "A_acou_m", "y0a_over_A_acou", "points"):
@@ -127,11 +104,11 @@ def test_head_json_keys(runner, app, tmp_path):
     assert payload["y0a_m"] == pytest.approx(0.419e-6 * 60e3 / 1.94e6, rel=1e-12, abs=0)
 
 
-def test_band_json_keys_and_tables(runner, app, tmp_path, initial_case):
+def test_band_json_keys_and_tables(app, tmp_path, initial_case):
     initial_case["actuation"] = {"band": {"start": "1.8 MHz", "stop": "2.1 MHz", "points": 301},
                                  "pressure": "60 kPa", "head_motion": "droplet-phi90"}
-    case = write_case(tmp_path, initial_case)
-    payload = json.loads(invoke(runner, app, "beam1d", case, "--json", "--runs", tmp_path / "runs").stdout)
+    case = write_yaml(tmp_path, initial_case)
+    payload = json.loads(invoke(app, "beam1d", case, "--json", "--runs", tmp_path / "runs").stdout)
     assert {"peaks", "v_max_um_s", "f_at_max_Hz"} <= set(payload)
     assert set(payload["peaks"][0]) == {"f_Hz", "v_um_s", "fwhm_Hz", "mode"}
     files = set(os.listdir(payload["run_dir"]))

@@ -7,7 +7,7 @@ import pytest
 
 from afms_cli.physics import cantilever, cauchy_euler, galerkin, propulsion
 from afms_cli.models.beam1d import solve as beam1d
-from tests.conftest import validated
+from tests.helpers import validated
 
 
 def test_cauchy_euler_roots_solve_eq_a5(rng):

@@ -23,7 +23,8 @@ import pytest
 import yaml
 
 from afms_cli.errors import CaseError
-from tests.conftest import INITIAL_SWIMMER, REPO, invoke
+from tests.helpers import INITIAL_SWIMMER, REPO, invoke
+from tests.helpers import write_yaml as write
 
 #: A cheap bar2d case (6 bars, 3 periods: ~0.1 s).
 BAR = {
@@ -46,12 +47,6 @@ SWEEP = {
 }
 #: Python warning text that must never reach the user.
 LIBRARY_NOISE = ("RuntimeWarning", "UserWarning", "Warning:", "warnings.warn", "Traceback")
-
-
-def write(tmp_path: Path, raw, name: str = "case.yaml") -> Path:
-    path = tmp_path / name
-    path.write_text(raw if isinstance(raw, str) else yaml.safe_dump(raw, sort_keys=False))
-    return path
 
 
 def refused(result, expected: str, runs: Path, code: int = 2) -> str:

@@ -5,7 +5,7 @@ import copy
 import pytest
 
 from afms_cli.models.beam1d import solve as beam1d
-from tests.conftest import validated
+from tests.helpers import validated
 
 #: Cost allowed for 20 periods of the damped Sec 3.9 swimmer with 16 modes (BDF, rtol 1e-8, constant
 #: analytic Jacobian): measured 6563 evaluations and 562 LU factorisations on 2026-12-14, 6278-6507 and

@@ -13,7 +13,7 @@ import yaml
 
 from afms_cli import api
 from afms_cli.physics import steering
-from tests.conftest import CONFIGS, invoke
+from tests.helpers import CONFIGS, invoke
 
 #: The Fig 4-3 sperm-like swimmer, coarse (N = 8, rtol 1e-5): ~0.01 s per period.
 SWIMMER = yaml.safe_load((CONFIGS / "fig4-3.yaml").read_text())

@@ -18,7 +18,7 @@ from afms_cli.inputs.expand import load_case
 from afms_cli.errors import CaseError
 from afms_cli.physics import bar_joint
 from afms_cli.models.bar2d import solve as bar2d
-from tests.conftest import CONFIGS, invoke
+from tests.helpers import CONFIGS, invoke
 
 # --- the tethered heaved filament: Sp = 2, c_par / c_perp = 1/2, clamped angle -----------------------------
 

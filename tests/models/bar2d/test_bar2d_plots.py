@@ -15,7 +15,7 @@ import yaml
 from afms_cli import api
 from afms_cli.models.bar2d import plot as bar2d
 from afms_cli.models.bar2d.plot import plot_run
-from tests.conftest import CONFIGS
+from tests.helpers import CONFIGS
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
