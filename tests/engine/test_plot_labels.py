@@ -15,19 +15,15 @@ found through matplotlib's `_twinned_axes` and `_colorbar` attributes (matplotli
 
 from __future__ import annotations
 
-import copy
 import importlib
 import re
 from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
-from afms_cli import api
 from afms_cli.engine.registry import COMMANDS
-from tests.helpers import CONFIGS, INITIAL_SWIMMER, SEC39_SWIMMER, SEED
-from tests.workflows.compare_exp.test_compare_exp import synthetic_dma
+from tests.examples import CASES, head_scan
 
 #: The commands that draw plots.
 PLOTTING = sorted(name for name, entry in COMMANDS.items() if entry.plot)
@@ -157,225 +153,6 @@ def test_the_checker_finds_what_is_missing():
         assert _unit_problem(bad) is not None, bad
 
 
-# ------------------------------------------------------------------------------------------ cheap cases
-
-
-def _write(folder: Path, name: str, content) -> Path:
-    path = folder / name
-    path.write_text(content if isinstance(content, str) else yaml.safe_dump(content, sort_keys=False))
-    return path
-
-
-def _head_band(tmp_path):
-    return api.head({"fluid": {"viscosity": "0.01 Pa*s"}, "head": {"radius": "25 um"},
-                     "actuation": {"band": {"start": "0.75 MHz", "stop": "3.75 MHz", "points": 31},
-                                   "intensity": "0.125 W/cm^2", "head_motion": "droplet-phi90"},
-                     "series": [{"label": "I = 0.125 W/cm^2", "set": {"actuation.intensity": "0.125 W/cm^2"}},
-                                {"label": "I = 3 W/cm^2", "set": {"actuation.intensity": "3 W/cm^2"}}]},
-                    runs_root=tmp_path)
-
-
-def _head_scan(tmp_path):
-    """Fig 3-7's pressure scan, its two series at two frequencies."""
-    return api.head({"fluid": {"viscosity": "0.01 Pa*s"}, "head": {"radius": "25 um"},
-                     "actuation": {"frequency": "0.75 MHz", "pressure": "60 kPa", "head_motion": "droplet-phi90"},
-                     "scan": {"parameter": "actuation.pressure",
-                              "values": {"start": "60 kPa", "stop": "300 kPa", "num": 5}},
-                     "series": [{"label": "f = 0.75 MHz", "set": {"actuation.frequency": "0.75 MHz"}},
-                                {"label": "f = 3.75 MHz", "set": {"actuation.frequency": "3.75 MHz"}}]},
-                    runs_root=tmp_path)
-
-
-def _beam1d_one_frequency(tmp_path):
-    case = copy.deepcopy(SEC39_SWIMMER)
-    case["numerics"] = {"modes": 8, "transient": {"periods": 3, "samples_per_period": 16}}
-    return api.beam1d(case, runs_root=tmp_path)
-
-
-def _beam1d_band(tmp_path):
-    case = copy.deepcopy(INITIAL_SWIMMER)
-    case["actuation"] = {**case["actuation"], "band": {"start": "1 MHz", "stop": "3 MHz", "points": 201}}
-    del case["actuation"]["frequency"]
-    case["series"] = [{"label": "E = 200 MPa", "set": {"material.youngs_modulus": "200 MPa"}},
-                      {"label": "E = 150 MPa", "set": {"material.youngs_modulus": "150 MPa"}}]
-    return api.beam1d(case, runs_root=tmp_path)
-
-
-def _beam1d_scan(tmp_path):
-    case = copy.deepcopy(INITIAL_SWIMMER)
-    case["scan"] = {"parameter": "flagellum.length", "values": {"start": "200 um", "stop": "300 um", "num": 5}}
-    return api.beam1d(case, runs_root=tmp_path)
-
-
-def _beam1d_groups_scan(tmp_path):
-    return api.beam1d({"groups": {"Sp": 5, "omega_ns": 298, "gamma": 0, "xi0a": 1e-4, "theta0a": 1e-4,
-                                  "phi_h": "180 deg"}, "numerics": {"modes": 20},
-                       "scan": {"parameter": "groups.omega_ns", "values": {"start": 290, "stop": 306, "num": 9}}},
-                      runs_root=tmp_path)
-
-
-SWEEP_GROUPS = {"Sp": 5, "omega_ns": 298, "gamma": 0.001, "xi0a": 1e-4, "theta0a": 1e-4, "phi_h": "180 deg"}
-
-
-def _sweep_reports(tmp_path):
-    """Every report kind over a beam1d groups grid (the block route: a few ms per point)."""
-    sweep = {"command": "beam1d", "base": {"groups": dict(SWEEP_GROUPS), "numerics": {"modes": 20}},
-             "axes": [{"parameter": "Sp", "values": [float(v) for v in np.linspace(3, 8, 13)]},
-                      {"parameter": "omega_ns", "values": [float(v) for v in np.linspace(290, 306, 9)]},
-                      {"parameter": "gamma", "values": [0.001, 0.002, 0.004]}],
-             "report": [{"kind": "contour", "x": "omega_ns", "y": "Sp", "value": "V_cs_1e6", "colour": "log"},
-                        {"kind": "lines", "x": "omega_ns", "lines": "gamma", "value": "V_cs_1e6"},
-                        {"kind": "maximum", "x": "gamma", "value": "V_cs_1e6", "fit": "power_law"},
-                        {"kind": "band", "x": "omega_ns", "lines": "gamma", "value": "V_cs_1e6", "threshold": 0.1},
-                        {"kind": "band", "x": "omega_ns", "lines": "Sp", "value": "V_cs_1e6", "threshold": 0.1}]}
-    return api.sweep(sweep, runs_root=tmp_path, jobs=1)
-
-
-def _sweep_dimensional_defaults(tmp_path):
-    """No report: the default line plots of a dimensional one-axis sweep (units on the axes)."""
-    sweep = {"command": "beam1d", "base": copy.deepcopy(INITIAL_SWIMMER),
-             "axes": [{"parameter": "flagellum.length", "values": ["200 um", "250 um", "300 um"]}]}
-    return api.sweep(sweep, runs_root=tmp_path, jobs=1)
-
-
-def _sweep_dimensional_contour(tmp_path):
-    sweep = {"command": "beam1d", "base": copy.deepcopy(INITIAL_SWIMMER),
-             "axes": [{"parameter": "flagellum.length", "values": ["200 um", "250 um", "300 um"]},
-                      {"parameter": "actuation.frequency", "values": ["1.8 MHz", "1.9 MHz", "2 MHz"]}]}
-    return api.sweep(sweep, runs_root=tmp_path, jobs=1)
-
-
-def _sweep_optimisation(tmp_path):
-    sweep = {"command": "beam1d", "base": {"groups": dict(SWEEP_GROUPS), "numerics": {"modes": 20}},
-             "optimise": {"maximise": "V_cs", "seed": SEED, "generations": 3, "population": 4,
-                          "parameters": [{"parameter": "Sp", "bounds": [2, 10]},
-                                         {"parameter": "omega_ns", "bounds": [290, 310]}]}}
-    return api.sweep(sweep, runs_root=tmp_path, jobs=1)
-
-
-#: bar2d, coarse (tests/test_fitk.py's CHEAP swimmer: 8 bars, 6 periods).
-BAR2D_CHEAP = {"fluid": {"viscosity": "0.1 Pa*s"}, "head": {"shape": "none"},
-               "flagellum": {"length": "200 um", "section": "rectangular", "width": "12 um", "depth": "40 um",
-                             "second_moment": "out_of_plane"},
-               "material": {"youngs_modulus": "10 MPa", "viscosity": "10 Pa*s"},
-               "drag": {"model": "crft", "K": 2.5},
-               "actuation": {"frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN", "phase": "0 deg"}},
-               "numerics": {"bars": 8, "periods": 6, "velocity_periods": 2}}
-
-
-def _bar2d_headless(tmp_path):
-    return api.bar2d(copy.deepcopy(BAR2D_CHEAP), runs_root=tmp_path)
-
-
-def _bar2d_with_head_and_series(tmp_path):
-    case = copy.deepcopy(BAR2D_CHEAP)
-    case["head"] = {"shape": "sphere", "radius": "20 um"}
-    case["series"] = [{"label": "K = 2.5", "set": {"drag.K": 2.5}}, {"label": "K = 4", "set": {"drag.K": 4.0}}]
-    return api.bar2d(case, runs_root=tmp_path)
-
-
-def _bar2d_long_scan(tmp_path):
-    """More scan points than speed.png draws lines: V_ave against the scanned length instead."""
-    case = copy.deepcopy(BAR2D_CHEAP)
-    case["numerics"] = {"bars": 4, "periods": 3, "velocity_periods": 1}
-    case["scan"] = {"parameter": "flagellum.length", "values": {"start": "150 um", "stop": "250 um", "num": 12}}
-    return api.bar2d(case, runs_root=tmp_path)
-
-
-def _truth(case: dict):
-    """The bar2d solution the synthetic "FSI" rows are made of (solved directly: no run folder, no plots)."""
-    from afms_cli.models.bar2d.case import Bar2DCase
-    from afms_cli.models.bar2d.solve import solve_point
-
-    return solve_point(Bar2DCase.model_validate(copy.deepcopy(case)))
-
-
-def _fitk_scan_regression_series(tmp_path):
-    """A per-case fit of a table row and a time-series row, a K scan, and a regression of K points."""
-    import pandas as pd
-
-    truth = _truth(BAR2D_CHEAP)
-    series = pd.DataFrame({column: truth.tables["trajectory"][column] for column in ("t_s", "x_um", "y_um")})
-    series.to_csv(tmp_path / "head.csv", index=False)
-    V = truth.summary["V_ave_um_s"]
-    _write(tmp_path, "fsi.csv", f"case,V_ave_um_s,trajectory\ntable-form,{V!r},\nseries-form,,head.csv\n")
-    _write(tmp_path, "k.csv", "set,alpha,K\nw,0.05,2.9\nw,0.055,2.55\nw,0.06,2.2\nw,0.065,1.85\n")
-    path = _write(tmp_path, "fit.yaml", {
-        "base": copy.deepcopy(BAR2D_CHEAP), "fsi": {"table": "fsi.csv"},
-        "fit": {"K_start": 1.5, "v_rtol": 1e-3}, "scan": {"K": [1.0, 5.0], "points": 4},
-        "k_points": "k.csv",
-        "regression": [{"name": "w", "x": "alpha", "form": "linear", "points": "k_points", "set": "w",
-                        "second_moment": "out_of_plane"}]})
-    return api.fitk(path, runs_root=tmp_path / "runs", jobs=1)
-
-
-def _fitk_per_bar(tmp_path):
-    base = copy.deepcopy(BAR2D_CHEAP)
-    base["flagellum"]["taper"] = 0.5
-    _write(tmp_path, "fsi.csv", f"case,V_ave_um_s\ntapered,{_truth(base).summary['V_ave_um_s']!r}\n")
-    path = _write(tmp_path, "fit.yaml", {
-        "base": base, "fsi": {"table": "fsi.csv"},
-        "fit": {"mode": "per_bar", "K_start": 2.0, "v_rtol": 1e-3,
-                "K_formula": {"from": str(CONFIGS / "k-formulas" / "table4-1.yaml"), "name": "fig4-10-RH20-Wz20"}}})
-    return api.fitk(path, runs_root=tmp_path / "runs", jobs=1)
-
-
-#: tests/test_steer.py's coarse Fig 4-3 swimmer.
-def _steer_swimmer() -> dict:
-    swimmer = yaml.safe_load((CONFIGS / "fig4-3.yaml").read_text())
-    swimmer.pop("title", None)
-    swimmer["numerics"] = {"bars": 8, "rtol": 1e-5, "velocity_periods": 2}
-    return swimmer
-
-
-def _steer_schedule_with_magnet(tmp_path):
-    return api.steer({"swimmer": _steer_swimmer(), "periods": 6, "magnet": {"moment": "2e-9 A*m^2"},
-                      "schedule": [{"actuator": "acoustic_force", "periods": [0, 6], "value": "4 uN"},
-                                   {"actuator": "acoustic_angle", "periods": [0, 6], "ramp": ["90 deg", "60 deg"]},
-                                   {"actuator": "field_angle", "periods": [0, 6], "value": "90 deg"},
-                                   {"actuator": "field_strength", "periods": [0, 6], "value": "1 mT"}],
-                      "outputs": {"animation": True, "frames": 4}}, runs_root=tmp_path)
-
-
-def _steer_navigation(tmp_path):
-    navigation = {"waypoints": [["-100 um", "0 um"]], "actuators": "acoustic+magnetic", "acoustic_force": "4 uN",
-                  "field_strength": "10 mT", "arrival_radius": "30 um"}
-    return api.steer({"swimmer": _steer_swimmer(), "periods": 8, "magnet": {"moment": "2e-9 A*m^2"},
-                      "navigation": navigation}, runs_root=tmp_path)
-
-
-def _compare_experiments(tmp_path):
-    """tests/test_compare_exp.py::test_every_plot_is_drawn's experiments: calibration, curves, FSI column."""
-    _write(tmp_path, "rows.csv", "swimmer,f_Hz,Vpp_V,y0a_um,V_ave_um_s,V_fsi_um_s\n"
-                                 "s,4600,100,10,150,160\ns,4600,200,16,400,\n")
-    path = _write(tmp_path, "compare.yaml", {
-        "experiments": {"table": "rows.csv", "calibration": {}},
-        "models": [{"name": "beam", "command": "beam1d", "case": copy.deepcopy(SEC39_SWIMMER)}],
-        "curves": {"points": 3}})
-    return api.compare_exp(path, runs_root=tmp_path / "runs", jobs=1)
-
-
-def _compare_materials(tmp_path):
-    _write(tmp_path, "dma.csv", synthetic_dma(np.random.default_rng(SEED)))
-    path = _write(tmp_path, "m.yaml", {"dma": {"table": "dma.csv", "degree": 3, "iet": {"modulus": "20 MPa"}}})
-    return api.compare_exp(path, runs_root=tmp_path / "runs")
-
-
-#: command -> {case name: a function running it into a folder}. Together a command's cases draw every
-#: plot its module can draw (EXPECTED).
-CASES = {
-    "head": {"band with series": _head_band, "pressure scan": _head_scan},
-    "beam1d": {"one frequency with transient": _beam1d_one_frequency, "band with series": _beam1d_band,
-               "length scan": _beam1d_scan, "groups scan": _beam1d_groups_scan},
-    "sweep": {"every report": _sweep_reports, "dimensional defaults": _sweep_dimensional_defaults,
-              "dimensional contour": _sweep_dimensional_contour, "optimisation": _sweep_optimisation},
-    "bar2d": {"headless": _bar2d_headless, "head and series": _bar2d_with_head_and_series,
-              "long scan": _bar2d_long_scan},
-    "fitk": {"scan, regression, series": _fitk_scan_regression_series, "per bar": _fitk_per_bar},
-    "steer": {"schedule with magnet and animation": _steer_schedule_with_magnet, "navigation": _steer_navigation},
-    "compare-exp": {"experiments": _compare_experiments, "materials": _compare_materials},
-}
-
 #: Every file each command's cases must draw between them.
 EXPECTED = {
     "head": {"amplitudes.png"},
@@ -485,10 +262,10 @@ def test_every_plot_is_labelled(command, tmp_path, monkeypatch):
     assert drawn_names == EXPECTED[command], "the cases no longer draw every plot of the command"
 
 
-def test_a_head_scan_is_drawn_against_the_scanned_parameter(tmp_path, monkeypatch):
+def test_ahead_scan_is_drawn_against_the_scanned_parameter(tmp_path, monkeypatch):
     """Fig 3-7: its two series differ in frequency, yet each curve runs along the scanned pressure."""
     calls = _record_plots("head", monkeypatch)
-    run = _head_scan(tmp_path)
+    run = head_scan(tmp_path)
     (fig, name), = calls[0]["figures"].values()
     ax = fig.axes[0]
     assert ax.get_xlabel() == "actuation.pressure (MPa)"

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import copy
 import json
-import math
 
 import numpy as np
 import pytest
@@ -14,10 +13,10 @@ from afms_cli import api
 from afms_cli.errors import CaseError, SolverError
 from afms_cli.workflows.compare_exp.calibration import deviation_statistics, fit_calibration, relative_deviation
 from tests.helpers import CONFIGS, SEC39_SWIMMER, invoke
+from tests.examples import DMA_HEADER, synthetic_dma
 from tests.workflows.fitk.test_fitk import CHEAP
 
 ROWS = "case,swimmer,f_Hz,y0a_um,V_ave_um_s,V_fsi_um_s\nA12,s,4600,12,220,234.26\nA19,s,4600,19,380,595.48\n"
-DMA_HEADER = "T_C,f_Hz,E_storage_Pa,tan_delta\n"
 
 
 def setup(tmp_path, rows: str = ROWS, models=None, **extra):
@@ -185,19 +184,6 @@ def test_json_keys_and_cache_and_key_follows_content(tmp_path, app):
     (tmp_path / "rows.csv").write_text(ROWS.replace("220", "221"))
     changed = json.loads(invoke(app, "compare-exp", path, "--json", "--runs", runs, "--jobs", "1").stdout)
     assert changed["case_hash"] != payload["case_hash"]
-
-
-def synthetic_dma(rng, C1=10.0, C2=60.0, temperatures=(5, 10, 15, 20, 25)) -> str:
-    """DMA rows from a cubic master curve (exact for the fit) shifted by Eq 5.3, with 1 % / 2 % noise."""
-    lines = [DMA_HEADER.strip()]
-    for T in temperatures:
-        shift = -C1 * (T - 25.0) / (C2 + T - 25.0)
-        for f in np.logspace(-1, 2, 13):
-            x = (math.log10(f) + shift - 2.5) / 3.0
-            E = 10 ** (7.5 + 0.5 * x + 0.1 * x**2 - 0.05 * x**3) * (1 + 0.01 * rng.standard_normal())
-            tan = 10 ** (-0.8 + 0.2 * x - 0.15 * x**2) * (1 + 0.02 * rng.standard_normal())
-            lines.append(f"{T},{f:.6g},{E:.6g},{tan:.6g}")
-    return "\n".join(lines) + "\n"
 
 
 def test_materials_fit_through_the_cli_recovers_the_wlf_constants(tmp_path, app, rng):
