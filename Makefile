@@ -98,6 +98,7 @@ bench:
 	$(PYTHON) benchmarks/bench_steer.py
 	$(PYTHON) benchmarks/bench_compare_exp.py
 	$(PYTHON) benchmarks/bench_bad_input.py
+	$(PYTHON) benchmarks/bench_plot.py
 
 clean-runs:
 	rm -rf runs
