@@ -20,6 +20,8 @@ from _machine import machine  # noqa: E402
 from afms_cli.inputs.expand import load_case
 from afms_cli.models.beam1d.case import Beam1DCase
 from afms_cli.models.beam1d import solve as beam1d  # noqa: E402
+from afms_cli.models.beam1d.problem import ModalBasis, build_problem, natural_frequencies  # noqa: E402
+from afms_cli.models.beam1d.response import response as beam_response  # noqa: E402
 from afms_cli.models.beam1d.peaks import locate_peaks  # noqa: E402
 
 CASE = Path(__file__).resolve().parents[1] / "configs" / "table3-3-optimized.yaml"
@@ -38,22 +40,22 @@ def case_with(modes: int, points: int) -> Beam1DCase:
 def time_band(modes: int, points: int, repeats: int = REPEATS):
     """(response seconds, peak-search seconds, peaks, peak memory MiB of the response), best of repeats."""
     case = case_with(modes, points)
-    problem = beam1d.build_problem(case, modes * 4 + 40)
-    basis = beam1d.ModalBasis.build(problem, modes)
+    problem = build_problem(case, modes * 4 + 40)
+    basis = ModalBasis.build(problem, modes)
     frequencies = np.linspace(1e6, 3e6, points)
-    natural = beam1d.natural_frequencies(problem, basis)
+    natural = natural_frequencies(problem, basis)
     response_times, peak_times = [], []
     for _ in range(repeats):
         start = time.perf_counter()
-        velocity = beam1d.response(problem, "modal", basis, frequencies)["velocity"]
+        velocity = beam_response(problem, "modal", basis, frequencies)["velocity"]
         middle = time.perf_counter()
-        peaks = locate_peaks(lambda f: beam1d.response(problem, "modal", basis, f)["velocity"], frequencies,
+        peaks = locate_peaks(lambda f: beam_response(problem, "modal", basis, f)["velocity"], frequencies,
                              velocity, natural)
         end = time.perf_counter()
         response_times.append(middle - start)
         peak_times.append(end - middle)
     tracemalloc.start()
-    beam1d.response(problem, "modal", basis, frequencies)
+    beam_response(problem, "modal", basis, frequencies)
     _, peak_bytes = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     return min(response_times), min(peak_times), peaks, peak_bytes / 2**20

@@ -20,7 +20,8 @@ from afms_cli.inputs.expand import load_case
 from afms_cli.models.beam1d.case import Beam1DCase
 from afms_cli.physics import cantilever, propulsion, uniform  # noqa: E402
 from afms_cli.physics.acoustics import pressure_from_intensity  # noqa: E402
-from afms_cli.models.beam1d import solve as beam1d  # noqa: E402
+from afms_cli.models.beam1d.problem import ModalBasis, build_problem  # noqa: E402
+from afms_cli.models.beam1d.response import response  # noqa: E402
 
 CONFIGS = REPO / "configs"
 
@@ -47,7 +48,7 @@ def band_edges(x, values, threshold):
 def printed_mode_velocity(case_name: str, frequency: float, n_modes: int, quadrature: int) -> float:
     """v (um/s) at one frequency with Eq 3.37 evaluated as printed in float64 (the hazard of NOTES.md)."""
     case = load_case(CONFIGS / f"{case_name}.yaml", Beam1DCase).points[0].case
-    problem = beam1d.build_problem(case, quadrature)
+    problem = build_problem(case, quadrature)
     r = cantilever.clamped_free_roots(n_modes)
     rc, X = r[:, None], problem.X[None, :]
     sigma = (np.sin(rc) - np.sinh(rc)) / (np.cosh(rc) + np.cos(rc))
@@ -70,10 +71,10 @@ def printed_mode_velocity(case_name: str, frequency: float, n_modes: int, quadra
 def grid_fwhm(case_name: str, points_in_band: int) -> tuple[float, float]:
     """(grid step, FWHM of the grid's highest peak from interpolated half-maximum crossings), Hz."""
     case = load_case(CONFIGS / f"{case_name}.yaml", Beam1DCase).points[0].case
-    problem = beam1d.build_problem(case, 200)
-    basis = beam1d.ModalBasis.build(problem, 40)
+    problem = build_problem(case, 200)
+    basis = ModalBasis.build(problem, 40)
     f = np.linspace(case.actuation.band.start, case.actuation.band.stop, points_in_band)
-    v = beam1d.response(problem, "modal", basis, f)["velocity"]
+    v = response(problem, "modal", basis, f)["velocity"]
     i = int(np.argmax(v))
     half = v[i] / 2
     left, right = i, i

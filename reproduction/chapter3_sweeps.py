@@ -17,7 +17,7 @@ sys.path.insert(0, str(REPO))
 
 from afms_cli import api  # noqa: E402
 from afms_cli.physics import cantilever  # noqa: E402
-from afms_cli.models.beam1d.solve import SLOPE_BOUND  # noqa: E402
+from afms_cli.models.beam1d.validity import SLOPE_BOUND  # noqa: E402
 
 CONFIGS = REPO / "configs"
 RESONANCES = cantilever.clamped_free_roots(13) ** 2

@@ -7,6 +7,8 @@ import pytest
 
 from afms_cli.physics import cantilever, cauchy_euler, galerkin, propulsion
 from afms_cli.models.beam1d import solve as beam1d
+from afms_cli.models.beam1d.problem import BeamProblem, ModalBasis, build_problem, natural_frequencies
+from afms_cli.models.beam1d.response import response
 from tests.helpers import validated
 
 
@@ -67,13 +69,13 @@ def test_galerkin_converges_to_appendix_a_with_modes(lam):
 def test_galerkin_of_a_uniform_flagellum_is_the_diagonal_closed_form(initial_case):
     """lambda = 0 through the full Galerkin system equals Eq 3.43-3.46 (a reduced vs full system)."""
     case = validated(initial_case)
-    problem = beam1d.build_problem(case, 120)
-    basis = beam1d.ModalBasis.build(problem, 16)
-    full_basis = beam1d.ModalBasis.build(problem, 16, full_system=True)
-    tapered_view = beam1d.BeamProblem(**{**problem.__dict__, "uniform": False})
+    problem = build_problem(case, 120)
+    basis = ModalBasis.build(problem, 16)
+    full_basis = ModalBasis.build(problem, 16, full_system=True)
+    tapered_view = BeamProblem(**{**problem.__dict__, "uniform": False})
     f = np.array([1.0e6, 1.94e6, 2.5e6])
-    diagonal = beam1d.response(problem, "modal", basis, f)["velocity"]
-    general = beam1d.response(tapered_view, "modal", full_basis, f)["velocity"]
+    diagonal = response(problem, "modal", basis, f)["velocity"]
+    general = response(tapered_view, "modal", full_basis, f)["velocity"]
     np.testing.assert_allclose(general, diagonal, rtol=1e-9)  # one system, two assemblies: round-off (measured 2e-14)
 
 
@@ -98,8 +100,8 @@ def _shooting_natural_frequencies(H, J, guesses):
 def test_tapered_natural_frequencies_match_shooting(sec39_case):
     """Galerkin eigenvalues of a tapered beam (Eq 3.49's generalisation) against an ODE shooting solution."""
     case = validated({**sec39_case, "flagellum": {**sec39_case["flagellum"], "taper": 0.6, "taper_power": 2}})
-    problem = beam1d.build_problem(case, 240)
-    basis = beam1d.ModalBasis.build(problem, 40)
+    problem = build_problem(case, 240)
+    basis = ModalBasis.build(problem, 40)
     galerkin_f = galerkin.natural_frequency_ratios(basis.integrals)[:4]
     d0, L, lam = 25e-6, 180e-6, 0.6
     rho, E = 1200.0, 10e6
@@ -112,10 +114,10 @@ def test_tapered_natural_frequencies_match_shooting(sec39_case):
 
 def test_tapered_natural_frequencies_reduce_to_eq_3_49(initial_case):
     case = validated(initial_case)
-    problem = beam1d.build_problem(case, 200)
-    basis = beam1d.ModalBasis.build(problem, 30, full_system=True)
+    problem = build_problem(case, 200)
+    basis = ModalBasis.build(problem, 30, full_system=True)
     from_eigen = problem.f_ref * galerkin.natural_frequency_ratios(basis.integrals)
-    eq_3_49 = beam1d.natural_frequencies(problem, basis)
+    eq_3_49 = natural_frequencies(problem, basis)
     # a backward-stable symmetric eigensolver errs by ~n eps lambda_max in each eigenvalue, so f_n = sqrt(lambda_n)
     # is good to n eps lambda_max / (2 lambda_n): 2e-8 for f_1, below 1e-12 from mode 12 on (measured 3-7e-12
     # for f_2 across OpenBLAS's kernels, 0.3-0.9 of eps lambda_max / (2 lambda_n))

@@ -1,8 +1,8 @@
 """Many uniform beam1d points at once: the closed form of Eq 3.43-3.48 over a block of groups.
 
-Scaling as in afms_cli.models.beam1d.solve: a case given by its groups (S_p, omega_ns, gamma, xi0a,
-theta0a, phi_h) is the dimensionless uniform problem, and every point of a block shares the modes
-and the quadrature, so the modal amplitudes of Eq 3.44-3.46 of all points are one broadcast and the
+Scaling as in afms_cli.models.beam1d.solve (Eq 3.23-3.24): a case given by its groups (S_p,
+omega_ns, gamma, xi0a, theta0a, phi_h) is the dimensionless uniform problem, and every point of a
+block shares the modes and the quadrature, so the modal amplitudes of Eq 3.44-3.46 of all points are one broadcast and the
 profiles one matrix product (points x modes) @ (modes x nodes). The sweep calls `plan_block` once
 (it chooses the modes for the whole sweep on a probe of its points, to numerics.rtol, and reports the
 modal, quadrature and exact-route errors) and `solve_block` on each chunk.
@@ -14,15 +14,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from afms_cli.physics import cantilever, propulsion, uniform
-from afms_cli.models.beam1d.solve import (
-    AUTO_MODES_START,
+from afms_cli.models.beam1d.resolution import (
     CLOSED_FORM_QUADRATURE,
     MAX_AUTO_MODES,
-    MAX_MODES,
-    SLOPE_BOUND,
-    relative_change,
+    comparison_modes,
+    first_modes,
+    more_modes,
 )
+from afms_cli.models.beam1d.response import relative_change
+from afms_cli.models.beam1d.validity import SLOPE_BOUND
+from afms_cli.physics import cantilever, propulsion, uniform
 
 #: The group fields a block may vary.
 GROUP_FIELDS = ("Sp", "omega_ns", "gamma", "xi0a", "theta0a", "phi_h")
@@ -52,6 +53,7 @@ class BlockPlan:
     report: dict
 
     def describe(self) -> dict:
+        """The route, modes, quadrature and convergence report, for the sweep's summary."""
         return {"route": f"block ({self.method}, uniform closed form)", "modes": self.modes,
                 "quadrature_points": self.quadrature, **self.report}
 
@@ -95,7 +97,7 @@ def plan_block(base_case, probe: dict[str, np.ndarray], rtol: float | None = Non
     # Convergence is judged on the probe points inside the linear beam's validity (slope <= SLOPE_BOUND):
     # beyond it (undamped exact resonance at small S_p) the slope reaches 1e3 rad, the integrand of
     # Eq 3.32 has spikes at the nodes of the slope, and no resolution makes those points meaningful.
-    n = min(MAX_AUTO_MODES, max(AUTO_MODES_START, _resonances_below(float(np.max(groups["omega_ns"]))) + 4))
+    n = first_modes(_resonances_below(float(np.max(groups["omega_ns"]))))
     if numerics.modes != "auto":
         n = numerics.modes
     current, slope = _motility(groups, "modal", n, quadrature_for(n), with_slope=True)
@@ -104,14 +106,14 @@ def plan_block(base_case, probe: dict[str, np.ndarray], rtol: float | None = Non
         valid = np.ones_like(valid)
     if numerics.modes == "auto":
         while True:
-            n_next = min(MAX_AUTO_MODES, n + max(4, n // 4))
+            n_next = more_modes(n)
             following = _motility(groups, "modal", n_next, quadrature_for(n_next))
             change = relative_change(following[valid], current[valid])
             n, current = n_next, following
             if change <= rtol or n >= MAX_AUTO_MODES:
                 break
     else:
-        other = n + max(4, n // 4) if n + max(4, n // 4) <= MAX_MODES else n - max(4, n // 4)
+        other = comparison_modes(n)
         change = relative_change(_motility(groups, "modal", other, quadrature_for(other))[valid], current[valid])
     n_quad = quadrature_for(n)
     finer = _motility(groups, "modal", n, int(1.5 * n_quad))

@@ -1,8 +1,8 @@
 """Transient solution of the modal equations of Eq 3.40 with scipy's stiff integrators.
 
-Scaling as in solvers.beam1d: dimensionless time t~ = f t, modal coordinates q_n of xi_cr. The
-flagellum starts straight and at rest relative to the head (q = q' = 0) and the head starts moving
-at t~ = 0. The system M q'' + C q' + K q = Im[b e^{i 2 pi t~}] is linear with constant matrices, so its
+Scaling as in afms_cli.models.beam1d.solve (Eq 3.23-3.24): dimensionless time t~ = f t, modal
+coordinates q_n of xi_cr. The flagellum starts straight and at rest relative to the head (q = q' = 0)
+and the head starts moving at t~ = 0. The system M q'' + C q' + K q = Im[b e^{i 2 pi t~}] is linear with constant matrices, so its
 Jacobian is exact and constant: [[0, I], [-M^-1 K, -M^-1 C]] (or -C^-1 K for a massless flagellum).
 The period-mean velocity of each period (Eq 3.30, sampled in time) must settle onto the steady state.
 """
@@ -14,17 +14,19 @@ from typing import Callable
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from afms_cli.models.beam1d.case import Transient
 from afms_cli.errors import SolverError
+from afms_cli.models.beam1d.case import Transient
+from afms_cli.models.beam1d.problem import BeamProblem, ModalBasis
 from afms_cli.physics import galerkin
 
 #: A transient has settled when its last period's mean is within this of the steady state.
 SETTLED_RTOL = 1e-3
 
 
-def _system(problem, basis):
+def _system(problem: BeamProblem, basis: ModalBasis):
+    """The modal matrices M, C, K and the forcing b of Eq 3.40 at f_ref, with the modes and the drive."""
     if basis.integrals is None:  # a uniform flagellum's basis carries only the diagonal closed form
-        basis = type(basis).build(problem, basis.r.size, full_system=True)
+        basis = ModalBasis.build(problem, basis.r.size, full_system=True)
     Phi, dPhi, S = basis.Phi, basis.dPhi, basis.integrals
     gamma = float(problem.gamma(np.array([problem.f_ref]))[0])
     M, C, K = galerkin.transient_matrices(S, gamma)
@@ -33,13 +35,14 @@ def _system(problem, basis):
     return Phi, dPhi, M, C, K, b, float(xi0a[0]), complex(theta_hat[0])
 
 
-def integrate(problem, basis, settings: Transient, steady: dict, progress: Callable[[str], None]):
+def integrate(problem: BeamProblem, basis: ModalBasis, settings: Transient, steady: dict,
+              progress: Callable[[str], None]):
     """Integrate Eq 3.40 from rest for `settings.periods` periods.
 
     Parameters
     ----------
-    problem : solvers.beam1d.BeamProblem
-    basis : solvers.beam1d.ModalBasis
+    problem : afms_cli.models.beam1d.problem.BeamProblem
+    basis : afms_cli.models.beam1d.problem.ModalBasis
     settings : Transient
     steady : dict
         The steady-state summary (for 'v_um_s' or 'V_cs').

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from afms_cli.models.beam1d import solve as beam1d
+from afms_cli.models.beam1d.problem import build_problem
 from afms_cli.models.beam1d.peaks import locate_peaks
 from tests.helpers import validated
 
@@ -54,7 +55,7 @@ def test_resonance_width_follows_modal_damping(initial_case):
     summary = beam1d.solve_point(validated(raw)).summary
     (peak,) = summary["peaks"]
     f = peak["f_Hz"]
-    problem = beam1d.build_problem(validated(raw), 64)
+    problem = build_problem(validated(raw), 64)
     ratio = f / problem.f_ref
     sperm4 = 2 * np.pi * problem.Z_root * ratio / problem.J_root
     resonance2 = 4 * np.pi**2 * problem.H_root * ratio**2 / problem.J_root
