@@ -2,10 +2,11 @@
 
 Scaling as in afms_cli.models.beam1d.solve (Eq 3.23-3.24): a case given by its groups (S_p,
 omega_ns, gamma, xi0a, theta0a, phi_h) is the dimensionless uniform problem, and every point of a
-block shares the modes and the quadrature, so the modal amplitudes of Eq 3.44-3.46 of all points are one broadcast and the
-profiles one matrix product (points x modes) @ (modes x nodes). The sweep calls `plan_block` once
-(it chooses the modes for the whole sweep on a probe of its points, to numerics.rtol, and reports the
-modal, quadrature and exact-route errors) and `solve_block` on each chunk.
+block shares the modes and the quadrature, so the modal amplitudes of Eq 3.44-3.46 of all points are
+one broadcast and the profiles one matrix product (points x modes) @ (modes x nodes). The sweep calls
+`plan_block` once (it chooses the modes for the whole sweep on a probe of its points, to numerics.rtol,
+with the mode-count rules of afms_cli.models.beam1d.resolution, and reports the modal, quadrature and
+exact-route errors) and `solve_block` on each chunk.
 """
 
 from __future__ import annotations

@@ -1,5 +1,8 @@
 """Plots of `afms beam1d` runs: frequency response (Figs 3-11, 3-15, 3-16), efficiency (Fig 3-17),
-one-parameter scans (Figs 3-12 to 3-14, 3-28, 3-29, 3-32, 3-33), tail profile (Fig 3-31), transient."""
+one-parameter scans (Figs 3-12 to 3-14, 3-28, 3-29, 3-32, 3-33), tail profile (Fig 3-31), transient.
+
+Owns `plot_run` (the registry's plot); it reads the run folder's tables and never solves.
+"""
 
 from __future__ import annotations
 
@@ -27,11 +30,26 @@ def _groups(table, by=("series",)):
 
 
 def _tables(folder: Path) -> dict:
+    """Every table of a run folder, by name (file stem)."""
     return {path.stem: read_table(path) for path in Path(folder).glob("*.parquet")}
 
 
 def plot_run(folder: Path, summary: dict) -> list[str]:
-    """Draw every plot a beam1d run supports; returns the PNG file names."""
+    """Draw every plot a beam1d run supports.
+
+    Parameters
+    ----------
+    folder : Path
+        The run folder; its *.parquet tables are read and the PNGs written there.
+    summary : dict
+        The run's summary.json ('result' gives the scan parameter, the best point and f_Hz).
+
+    Returns
+    -------
+    list of str
+        The PNG file names written: response.png and efficiency.png for a band, scan.png for a scan,
+        profile.png, and transient.png for a transient.
+    """
     tables = _tables(folder)
     result = summary["result"]
     drawn = []
@@ -79,6 +97,7 @@ def _response(folder, tables, column: str, ylabel: str, title: str, name: str) -
 
 
 def _scan(folder, points, result) -> str:
+    """v (or V_cs) of each point against the scanned parameter, one curve per series."""
     column = "v_um_s" if "v_um_s" in points.columns else "V_cs"
     ylabel = "terminal velocity v (um/s)" if column == "v_um_s" else "motility V_cs (1e-6)"
     scale = 1.0 if column == "v_um_s" else 1e6
@@ -116,6 +135,7 @@ def _point_text(best: dict, result: dict) -> str:
 
 
 def _profile(folder, profile, result) -> str:
+    """The tail profile over one period of the best point."""
     best = result.get("best_point") or {}
     if "series" in profile.columns and best.get("series") is not None:
         profile = profile[profile["series"] == best["series"]]
@@ -138,6 +158,7 @@ def _profile(folder, profile, result) -> str:
 
 
 def _transient(folder, transient, result) -> str:
+    """The per-period mean from rest against the steady state."""
     column = "v_um_s" if "v_um_s" in transient.columns else "V_cs"
     fig, ax = figure()
     ax.plot(transient["period"], transient[column], ".-", lw=1.0, label="transient, mean over each period")

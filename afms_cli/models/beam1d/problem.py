@@ -38,12 +38,34 @@ class Drive:
     per_frequency: bool
 
     def amplitudes(self, frequency: np.ndarray, length: float):
-        """xi0a and theta_hat = theta0a e^{i phi_h} at each frequency; shapes like frequency."""
+        """xi0a and theta_hat = theta0a e^{i phi_h} at each frequency.
+
+        Parameters
+        ----------
+        frequency : ndarray, shape (m,), Hz
+        length : float, m
+            L, to make the heave dimensionless (1 for a case given by groups).
+
+        Returns
+        -------
+        xi0a : ndarray, shape (m,)
+        theta_hat : complex ndarray, shape (m,), rad
+        """
         scale = 1.0 / frequency if self.per_frequency else np.ones_like(frequency)
         return self.heave * scale / length, self.pitch * scale * np.exp(1j * self.phase)
 
     def dimensional(self, frequency: np.ndarray):
-        """y0a (m) and theta0a (rad) at each frequency."""
+        """y0a (m) and theta0a (rad) at each frequency.
+
+        Parameters
+        ----------
+        frequency : ndarray, shape (m,), Hz
+
+        Returns
+        -------
+        y0a : ndarray, shape (m,), m
+        theta0a : ndarray, shape (m,), rad
+        """
         scale = 1.0 / frequency if self.per_frequency else np.ones_like(frequency)
         return self.heave * scale, self.pitch * scale
 
@@ -105,7 +127,16 @@ class BeamProblem:
 
 
 def reference_frequency(case: Beam1DCase) -> float:
-    """f_ref: the case's frequency, or its band's start (1 for groups)."""
+    """f_ref: the case's frequency, or its band's start (1 for groups).
+
+    Parameters
+    ----------
+    case : Beam1DCase
+
+    Returns
+    -------
+    float, Hz
+    """
     if case.groups is not None:
         return 1.0
     actuation = case.actuation
@@ -195,7 +226,19 @@ class ModalBasis:
 
     @staticmethod
     def build(problem: BeamProblem, n_modes: int, full_system: bool = False) -> "ModalBasis":
-        """Modes on the problem's grid; the Galerkin integrals if tapered, or if `full_system` is asked."""
+        """Modes on the problem's grid; the Galerkin integrals if tapered, or if `full_system` is asked.
+
+        Parameters
+        ----------
+        problem : BeamProblem
+        n_modes : int
+        full_system : bool, optional
+            Assemble the Galerkin integrals of a uniform flagellum too (the transient needs them).
+
+        Returns
+        -------
+        ModalBasis
+        """
         r = cantilever.clamped_free_roots(n_modes)
         Phi, dPhi, d2Phi = cantilever.mode_shapes(r, problem.X, max_derivative=2)
         S1, S2 = Phi @ problem.weights, Phi @ (problem.weights * problem.X)

@@ -45,13 +45,32 @@ def first_modes(resonances_below: int) -> int:
 
 
 def more_modes(n_modes: int) -> int:
-    """The next number of modes the automatic choice tries: n + max(4, n // 4), at most MAX_AUTO_MODES."""
+    """The next number of modes the automatic choice tries.
+
+    Parameters
+    ----------
+    n_modes : int
+
+    Returns
+    -------
+    int
+        n + max(4, n // 4), at most MAX_AUTO_MODES.
+    """
     return min(MAX_AUTO_MODES, n_modes + max(4, n_modes // 4))
 
 
 def comparison_modes(n_modes: int) -> int:
-    """The number of modes a given number is compared with: n + max(4, n // 4), or n - max(4, n // 4)
-    if that would exceed MAX_MODES."""
+    """The number of modes a given number of modes is compared with (modes given, not chosen).
+
+    Parameters
+    ----------
+    n_modes : int
+
+    Returns
+    -------
+    int
+        n + max(4, n // 4), or n - max(4, n // 4) if that would exceed MAX_MODES.
+    """
     step = max(4, n_modes // 4)
     return n_modes + step if n_modes + step <= MAX_MODES else n_modes - step
 

@@ -2,8 +2,9 @@
 
 Scaling as in afms_cli.models.beam1d.solve (Eq 3.23-3.24): dimensionless time t~ = f t, modal
 coordinates q_n of xi_cr. The flagellum starts straight and at rest relative to the head (q = q' = 0)
-and the head starts moving at t~ = 0. The system M q'' + C q' + K q = Im[b e^{i 2 pi t~}] is linear with constant matrices, so its
-Jacobian is exact and constant: [[0, I], [-M^-1 K, -M^-1 C]] (or -C^-1 K for a massless flagellum).
+and the head starts moving at t~ = 0. The system M q'' + C q' + K q = Im[b e^{i 2 pi t~}] is linear
+with constant matrices, so its Jacobian is exact and constant: [[0, I], [-M^-1 K, -M^-1 C]] (or
+-C^-1 K for a massless flagellum).
 The period-mean velocity of each period (Eq 3.30, sampled in time) must settle onto the steady state.
 """
 

@@ -11,11 +11,23 @@ from afms_cli.engine.store import read_table
 
 
 def plot_run(folder: Path, summary: dict) -> list[str]:
-    """Draw the head-amplitude plot; returns the PNG file names.
+    """Draw the head-amplitude plot of a run folder.
 
     Against the scanned parameter when each (series, scan value) has one frequency (Fig 3-7, whose two
     series differ in frequency); against frequency otherwise (a band, Fig 3-8), one curve per series and
     scan value.
+
+    Parameters
+    ----------
+    folder : Path
+        The run folder; its amplitudes.parquet is read and amplitudes.png written there.
+    summary : dict
+        The run's summary.json ('result' gives scan_parameter and scan_unit).
+
+    Returns
+    -------
+    list of str
+        The PNG file names written.
     """
     folder = Path(folder)
     amplitudes = read_table(folder / "amplitudes.parquet")

@@ -2,6 +2,10 @@
 
 The ratio y0a / A_acou compares the FEM head (Table 3-1) with a fluid particle of the plane wave;
 Sec 3.2 expects K_u to be of the order of 1 / (2 pi rho0 c0).
+
+Owns `solve_point` (the registry's entry: one case to a PointResult with the 'amplitudes' table) and the
+head's validity warnings: Table 3-1 coefficients outside their fitted pressure and frequency, and a head
+too large to move as a fluid particle (PARTICLE_BOUND).
 """
 
 from __future__ import annotations
@@ -20,11 +24,19 @@ PARTICLE_BOUND = 0.1
 def solve_point(case: HeadCase, progress=lambda message: None) -> PointResult:
     """Head amplitudes for one validated head case (one frequency or a band).
 
+    Parameters
+    ----------
+    case : HeadCase
+        Validated.
+    progress : callable of str, optional
+        Told each solver step (unused: the solve is one closed form).
+
     Returns
     -------
     PointResult
         summary: p_Pa, y0a_m, theta0a_rad, A_acou_m, y0a_over_A_acou, K_u_over_particle (at the frequency,
-        or at the band's start); tables: 'amplitudes' (per frequency).
+        or at the band's start); tables: 'amplitudes' (per frequency); warnings: 'head_coefficients',
+        'acoustic_particle' and the plausibility warnings of models.base.
     """
     fluid, act, motion = case.fluid, case.actuation, case.actuation.head_motion
     if act.band is not None:
