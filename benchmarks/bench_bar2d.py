@@ -25,7 +25,10 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from afms_cli.models.bar2d.case import Bar2DCase  # noqa: E402
-from afms_cli.models.bar2d import solve as bar2d  # noqa: E402
+from afms_cli.models.bar2d.integrate import integrate  # noqa: E402
+from afms_cli.models.bar2d.measure import measure  # noqa: E402
+from afms_cli.models.bar2d.model import build_model  # noqa: E402
+from afms_cli.models.bar2d.solve import solve_point  # noqa: E402
 
 TOLERANCES = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
 REPEATS = 5
@@ -51,11 +54,11 @@ def case(raw: dict, **numerics) -> Bar2DCase:
 
 def solve(raw: dict, **numerics):
     c = case(raw, **numerics)
-    model = bar2d.build_model(c)
+    model = build_model(c)
     start = time.perf_counter()
-    run = bar2d.integrate(model, c)
+    run = integrate(model, c)
     elapsed = time.perf_counter() - start
-    return elapsed, bar2d.measure(model, c, run).V_ave * 1e6, run
+    return elapsed, measure(model, c, run).V_ave * 1e6, run
 
 
 def timed(raw: dict, **numerics):
@@ -101,7 +104,7 @@ def main() -> None:
     scaling("Sec 4.2 uniform headless", SEC42, rtol42)
     c = case(SEC45, bars=20)
     start = time.perf_counter()
-    result = bar2d.solve_point(c)
+    result = solve_point(c)
     print(f"whole solve_point of the Sec 4.5 swimmer (default rtol {c.numerics.rtol:.0e}, tables and measures): "
           f"{time.perf_counter() - start:.3f} s, V_ave {result.summary['V_ave_um_s']:.3f} um/s")
 

@@ -182,7 +182,7 @@ def predict(command: str, case_json: dict, measured_speed: float | None = None) 
     gamma = material.loss_factor if command == "beam1d" else None
     modulus = material.youngs_modulus
     if command == "bar2d" and modulus is None:  # given as E I: the E the joints use (E I_1 = B at the root)
-        from afms_cli.models.bar2d.solve import bar_sections, bending_modulus
+        from afms_cli.models.bar2d.model import bar_sections, bending_modulus
 
         modulus = bending_modulus(case, bar_sections(case)[1])
     if gamma is None:  # a viscosity: gamma = 2 pi f eta / E at the run's frequency (Eq 5.1)

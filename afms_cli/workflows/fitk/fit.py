@@ -25,8 +25,14 @@ from afms_cli.models.bar2d.case import Bar2DCase
 from afms_cli.workflows.fitk.case import K_LIMITS
 from afms_cli.schema.k_formula import FORM_COEFFICIENTS, KFormula
 from afms_cli.errors import SolverError
-from afms_cli.physics import k_formulas
-from afms_cli.models.bar2d import solve as bar2d
+from afms_cli.physics import crft, k_formulas
+from afms_cli.models.bar2d.amplitude import force_amplitude, solve_amplitude
+from afms_cli.models.bar2d.integrate import Integration, integrate
+from afms_cli.models.bar2d.measure import measure
+from afms_cli.models.bar2d.model import Model, build_model
+from afms_cli.models.bar2d.solve import case_label
+from afms_cli.models.bar2d.validity import validity
+from afms_cli.models.base import naming_the_case
 
 #: The head amplitude is solved to v_rtol / AMPLITUDE_MARGIN (V ~ y0a^2 doubles its error).
 AMPLITUDE_MARGIN = 4.0
@@ -96,20 +102,20 @@ class VelocityOfK:
         if key in self.runs:
             return self.runs[key][1]
         case = self.case_with(key if isinstance(key, float) else list(key))
-        with bar2d.naming_the_case("fitk", bar2d.describe(case), case):
-            model = bar2d.build_model(case)
+        with naming_the_case("fitk", case_label(case), case):
+            model = build_model(case)
             if case.actuation.target_y0a is not None:
                 run, motion, integrations = self._amplitude(model, case, key)
                 self.scale = run.harmonic_scale
                 if isinstance(key, float):
                     self.scales[key] = run.harmonic_scale
             else:
-                run = bar2d.integrate(model, case)
-                motion, integrations = bar2d.measure(model, case, run), 1
+                run = integrate(model, case)
+                motion, integrations = measure(model, case, run), 1
             V = window_speed(model, run, self.window)
-            F_a = bar2d.force_amplitude(model, case, run)
+            F_a = force_amplitude(model, case, run)
         if not (math.isfinite(V) and V >= 0):
-            raise SolverError(f"fitk: V_CRFT is not finite at K = {key} [{bar2d.describe(case)}]")
+            raise SolverError(f"fitk: V_CRFT is not finite at K = {key} [{case_label(case)}]")
         self.runs[key] = (run, V, model, motion, case)
         self.evaluations.append(Evaluation(key if isinstance(key, float) else math.nan, V, motion.y0a, F_a,
                                            integrations, stage))
@@ -125,7 +131,7 @@ class VelocityOfK:
                 continue
             tried.append(guess)
             try:
-                run, motion, used = bar2d.solve_amplitude(model, case, _quiet, initial_scale=guess)
+                run, motion, used = solve_amplitude(model, case, _quiet, initial_scale=guess)
                 return run, motion, integrations + used
             except SolverError as error:
                 integrations += getattr(error, "integrations", 0)
@@ -144,10 +150,10 @@ class VelocityOfK:
     def warnings(self, K: float) -> list:
         """bar2d's validity warnings of the solve at K (ValidityWarning list)."""
         run, _, model, motion, case = self.runs[float(K)]
-        return bar2d.validity(case, model, run, motion)
+        return validity(case, model, run, motion)
 
 
-def window_speed(model: bar2d.Model, run: bar2d.Integration, window: tuple[float, float]) -> float:
+def window_speed(model: Model, run: Integration, window: tuple[float, float]) -> float:
     """The head's average speed (m/s) between two times in periods (Sec 4.5's V_ave)."""
     l, f = model.scales.length, model.scales.frequency
     speed, _ = k_formulas.window_velocity(run.t, run.q[:, 0] * l, run.q[:, 1] * l, *window)
@@ -303,13 +309,13 @@ def direct_K(case: Bar2DCase, formula: KFormula) -> np.ndarray:
     raw = case.model_dump(mode="json", exclude_none=True)
     raw["drag"]["K"] = formula.model_dump(mode="json", exclude_none=True)
     model_case = Bar2DCase.model_validate(raw)  # re-validated: a formula of the other convention is refused
-    return bar2d.build_model(model_case).K
+    return build_model(model_case).K
 
 
 def bar_alphas(case: Bar2DCase) -> np.ndarray:
     """alpha_i = W_yi / L of each bar (Eq 4.39 widths), shape (N,)."""
     fl = case.flagellum
-    return k_formulas.bar_slenderness(bar2d.crft.bar_widths(fl.width, fl.taper, fl.taper_power, case.numerics.bars),
+    return k_formulas.bar_slenderness(crft.bar_widths(fl.width, fl.taper, fl.taper_power, case.numerics.bars),
                                       fl.length)
 
 

@@ -1,11 +1,11 @@
 """`afms steer`: acoustic and magneto-acoustic manoeuvres and closed-loop navigation (Sec 4.8).
 
-The swimmer is a bar2d case, solved by solvers.bar2d in its Appendix C units (l, f, mu). What changes is
+The swimmer is a bar2d case, solved by models.bar2d in its Appendix C units (l, f, mu). What changes is
 the actuation (Sec 4.8): the head force is (F_ac(t) d(t) + (F_x(t), F_y(t))) cos(omega t), with d(t) the
 unit vector of the acoustic wave vector's angle; the head torque is a direct torque tau(t) plus, with a
 magnet, m x b = m b(t) sin(phi_b(t) - theta_1 - axis) (physics.steering; the easy axis turns with the
 head, which is fixed to bar 1, so this torque depends on the state and is added in the right-hand side,
-its derivative in the analytic Jacobian);
+its derivative in the analytic Jacobian: SteeringDynamics, through bar2d's extra_head_torque hook);
 with `acoustic_fluid`, the fluid oscillates along d(t) too, u = dA/dt of A d cos(omega t + phase)
 (infinite wavelength), on top of the swimmer case's own flow (a disturbance). Schedules are piecewise
 linear in acoustic periods; the integration is split at their corners.
@@ -36,7 +36,12 @@ from afms_cli.models.bar2d.case import Bar2DCase
 from afms_cli.workflows.steer.case import ZERO_BEFORE, SteerFile
 from afms_cli.errors import SolverError
 from afms_cli.physics import bar_joint, steering
-from afms_cli.models.bar2d import solve as bar2d
+from afms_cli.models.bar2d.dynamics import Dynamics, solve_spd
+from afms_cli.models.bar2d.integrate import integrate
+from afms_cli.models.bar2d.measure import measure
+from afms_cli.models.bar2d.model import FlowField, Model, build_model
+from afms_cli.models.bar2d.solve import case_label
+from afms_cli.models.bar2d.validity import validity
 from afms_cli.models.base import PointResult, ValidityWarning, naming_the_case, plausibility_warnings
 
 #: An actuator without segments (acoustic_angle: 90 deg, the y axis; the rest 0).
@@ -149,7 +154,7 @@ class DirectTorque:
 class SteeringFlow:
     """The case's flow plus the fluid's oscillation along the wave vector (uniform: infinite wavelength)."""
 
-    base: bar2d.FlowField | None
+    base: FlowField | None
     actuation: Actuation
     amplitude: float  # A_acou / l
     phase: float  # rad
@@ -165,10 +170,10 @@ class SteeringFlow:
         return bar_joint.Flow(np.broadcast_to(u, (bars, 2)), np.zeros((bars, 2, 2)), u, np.zeros((2, 2)))
 
 
-class SteeringDynamics(bar2d.Dynamics):
+class SteeringDynamics(Dynamics):
     """bar2d's dynamics with the magnet's torque m x b, which depends on bar 1's angle."""
 
-    def __init__(self, model: bar2d.Model, actuation: Actuation, magnet):
+    def __init__(self, model: Model, actuation: Actuation, magnet):
         super().__init__(model)
         self.actuation, self.magnet = actuation, magnet
 
@@ -180,27 +185,25 @@ class SteeringDynamics(bar2d.Dynamics):
                                               self.actuation.value("field_strength", t),
                                               self.actuation.value("field_angle", t)))
 
+    def extra_head_torque(self, t: float, q: np.ndarray) -> float | None:
+        """The magnet's m x b in solver units (bar2d's hook: it enters the right-hand side); None without a magnet."""
+        if self.magnet is None:
+            return None
+        return self.magnetic_torque(t, q) / self.model.scales.torque
+
     def jacobian(self, t: float, y: np.ndarray) -> np.ndarray:
         """bar2d's analytic Jacobian plus the magnet's term A^-1 e_theta1 d(m x b)/d theta_1."""
         J = super().jacobian(t, y)
         if self.magnet is None:
             return J
-        system, _ = self._assemble(t, y)
+        system, _ = self.assemble(t, y)
         angle = math.radians(self.magnet.axis)
         d_torque = -self.magnet.moment * self.actuation.value("field_strength", t) * math.cos(
             self.actuation.value("field_angle", t) - y[2] - angle)  # d/d theta_1 of m b sin(phi_b - theta_1 - axis)
         unit = np.zeros(y.size)
         unit[2] = d_torque / self.model.scales.torque
-        J[:, 2] += bar2d._solve_spd(system.matrix, unit)
+        J[:, 2] += solve_spd(system.matrix, unit)
         return J
-
-    def _assemble(self, t: float, q: np.ndarray):
-        force = self.model.force(t, self.harmonic_scale)
-        if self.magnet is not None:
-            force = force.copy()
-            force[2] += self.magnetic_torque(t, q) / self.model.scales.torque
-        flow = self.model.flow.at(q, self.lever, t) if self.model.flow is not None else None
-        return bar_joint.assemble(self.prepared, q, force, flow), flow
 
 
 @dataclass
@@ -283,12 +286,12 @@ def solve(spec: SteerFile, swimmer: Bar2DCase, progress: Callable[[str], None] =
         max_cross_track_um, ...; tables: trajectory, periods, frames, waypoints (navigation).
     """
     case = swimmer_case(spec, swimmer)
-    with naming_the_case("steer", bar2d.describe(case), case):
+    with naming_the_case("steer", case_label(case), case):
         return _solve(spec, case, progress)
 
 
 def _solve(spec: SteerFile, case: Bar2DCase, progress) -> PointResult:
-    base = bar2d.build_model(case)
+    base = build_model(case)
     actuation = Actuation(schedules(spec))
     scales = base.scales
     flow = base.flow
@@ -305,7 +308,7 @@ def _solve(spec: SteerFile, case: Bar2DCase, progress) -> PointResult:
     controller = None
     if spec.navigation is not None:
         controller = Controller(spec.navigation, spec.magnet, actuation, scales.length)
-    run = bar2d.integrate(model, case, dynamics=dynamics, on_edge=controller)
+    run = integrate(model, case, dynamics=dynamics, on_edge=controller)
     if not np.all(np.isfinite(run.q)):
         raise SolverError("steer: the state is not finite")
     if controller is not None:
@@ -384,7 +387,7 @@ def _results(spec, case, model, dynamics, actuation, controller, run) -> PointRe
     for key, value in summary.items():
         if isinstance(value, float) and not math.isfinite(value):
             raise SolverError(f"steer produced a non-finite {key}")
-    warnings += [w for w in bar2d.validity(case, model, run, bar2d.measure(model, case, run)) if w.bound != "unsettled"]
+    warnings += [w for w in validity(case, model, run, measure(model, case, run)) if w.bound != "unsettled"]
     warnings += [ValidityWarning(w.bound, f"steering file: {w.message}") for w in plausibility_warnings(spec)]
     return PointResult(summary=summary, tables=tables, warnings=warnings)
 

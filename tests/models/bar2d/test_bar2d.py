@@ -15,6 +15,9 @@ from afms_cli.models.bar2d.case import Bar2DCase
 from afms_cli.physics import bar_joint, bar_joint_full, crft
 from afms_cli.physics.drag import rft_drag_coefficients
 from afms_cli.models.bar2d import solve as bar2d
+from afms_cli.models.bar2d.dynamics import Dynamics
+from afms_cli.models.bar2d.integrate import ATOL_FACTOR, integrate
+from afms_cli.models.bar2d.model import FlowField, build_model, head_drag
 
 #: The Sec 4.2 uniform headless flagellum (Fig 4-2), with the thesis's second-moment convention.
 UNIFORM_HEADLESS = {
@@ -175,7 +178,7 @@ def test_block_assembly_equals_the_bar_by_bar_sum(rng):
 
 
 def _plane_wave_flow(chain, q, t=0.0):
-    field = bar2d.FlowField(uniform=np.array([0.2, -0.1]), amplitude=0.4, direction=np.array([0.6, 0.8]),
+    field = FlowField(uniform=np.array([0.2, -0.1]), amplitude=0.4, direction=np.array([0.6, 0.8]),
                             wavenumber=0.3, phase=0.7)
     return field.at(q, chain.lever, t)
 
@@ -206,8 +209,8 @@ def test_prescribed_motion_jacobian_equals_finite_differences():
     raw = copy.deepcopy(UNIFORM_HEADLESS)
     raw["head"] = {"shape": "sphere", "radius": "20 um"}
     raw["actuation"] = {"frequency": "1000 Hz", "head_motion": {"y0a": "20 um", "theta0a": "0.2 rad", "phi_h": "90 deg"}}
-    model = bar2d.build_model(case_of(raw, bars=6))
-    dynamics = bar2d.Dynamics(model)
+    model = build_model(case_of(raw, bars=6))
+    dynamics = Dynamics(model)
     y = dynamics.initial() + np.linspace(0.0, 0.3, dynamics.free.size)
     analytic = dynamics.jacobian(0.13, y)
     h = 1e-6
@@ -250,8 +253,8 @@ RIGID = {
 
 def _rigid_resistance_of(case: Bar2DCase) -> np.ndarray:
     """_rigid_resistance of a uniform RIGID-like case (head at the origin, flagellum along +x)."""
-    model = bar2d.build_model(case)
-    c_H, c_HR = bar2d.head_drag(case)[:2]
+    model = build_model(case)
+    c_H, c_HR = head_drag(case)[:2]
     return _rigid_resistance(c_H, c_HR, float(model.c_par[0]), float(model.c_perp[0]), case.head.radius,
                              case.flagellum.length)
 
@@ -304,15 +307,15 @@ def test_a_uniform_flow_carries_an_unforced_swimmer_exactly(method):
     l_um = 200.0 / (2 * bars)  # the solver's length unit, half a bar
     speed, window_um = math.hypot(300, 200), math.hypot(300, 200) * 1e-3  # um/s; um over the 1-period window
     if method == "BDF":
-        model = bar2d.build_model(case)
-        dynamics = bar2d.Dynamics(model)
+        model = build_model(case)
+        dynamics = Dynamics(model)
         _, system, _ = dynamics.solve_rates(0.0, dynamics.initial())
         rate = (bars + 2) * EPS * np.linalg.cond(system.matrix) * speed / (l_um * 1000.0)  # rad per period
         angle_bound = rate * 3.0  # over the 3 periods, without the (strong) relaxation that damps it
         # each step adds one rounding of the running position; then the unit conversions (a few ulps)
         position_bound = (result.summary["nfev"] + 10) * EPS * np.abs(np.concatenate([x, y])).max()
     else:
-        angle_bound = math.sqrt(bars + 2) * bar2d.ATOL_FACTOR * rtol
+        angle_bound = math.sqrt(bars + 2) * ATOL_FACTOR * rtol
         position_bound = angle_bound * l_um
     assert np.abs(angles).max() < angle_bound
     assert np.abs(x - 300 * t).max() < position_bound
@@ -358,9 +361,9 @@ def test_dissipated_power_is_never_negative_and_balances_the_work_done():
     """Along a trajectory: fluid and material dissipation >= 0, and the head force's work equals the
     dissipated energy plus the change of the springs' energy (to the quadrature's accuracy)."""
     case = case_of(UNIFORM_HEADLESS, bars=10, periods=2, velocity_periods=1, rtol=1e-10, samples_per_period=400)
-    model = bar2d.build_model(case)
-    run = bar2d.integrate(model, case)
-    dynamics = bar2d.Dynamics(model)
+    model = build_model(case)
+    run = integrate(model, case)
+    dynamics = Dynamics(model)
     power_in, dissipated = [], []
     for t, q in zip(run.t, run.q):
         q_dot = dynamics.solve_rates(t, q)[0]
@@ -476,8 +479,8 @@ def test_prescribed_heave_of_a_rigid_swimmer_needs_the_rigid_body_force():
     raw["numerics"].update(periods=2, velocity_periods=1)
     case = Bar2DCase.model_validate(raw)
     result = bar2d.solve_point(case)
-    model = bar2d.build_model(case)
-    expected = 2 * np.pi * 100 * 5e-6 * (bar2d.head_drag(case)[0] + float(model.c_perp[0]) * 200e-6)
+    model = build_model(case)
+    expected = 2 * np.pi * 100 * 5e-6 * (head_drag(case)[0] + float(model.c_perp[0]) * 200e-6)
     # c_perp omega L^4 / EI = 0.06 here: the flagellum bends a little, which changes the force at O(1e-5)
     assert result.summary["F_a_N"] == pytest.approx(expected, rel=1e-4)
     # it swims only by bending: V_ave ~ 1/E, 2.1e-5 of the heave speed here (2.1e-6 at 10 E)

@@ -73,15 +73,15 @@ def test_bad_input_is_one_line_exit_2_and_nothing_written(tmp_path, app, label):
 def test_a_failing_solve_names_time_period_and_case_and_writes_nothing(tmp_path, app, monkeypatch):
     """A right-hand side that turns non-finite in period 3: LSODA and the BDF retry both fail; the message
     names the time, the period and the case; nothing is written and --json's stdout stays empty."""
-    from afms_cli.models.bar2d import solve as bar2d
+    from afms_cli.models.bar2d.dynamics import Dynamics
 
-    healthy = bar2d.Dynamics.rhs
+    healthy = Dynamics.rhs
 
     def blows_up(self, t, y):
         rates = healthy(self, t, y)
         return rates * np.nan if t > 2.5 else rates
 
-    monkeypatch.setattr(bar2d.Dynamics, "rhs", blows_up)
+    monkeypatch.setattr(Dynamics, "rhs", blows_up)
     runs = tmp_path / "runs"
     result = invoke(app, "bar2d", write(tmp_path, SMALL), "--json", "--runs", runs)
     assert result.exit_code == 1

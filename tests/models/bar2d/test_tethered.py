@@ -18,6 +18,9 @@ from afms_cli.inputs.expand import load_case
 from afms_cli.errors import CaseError
 from afms_cli.physics import bar_joint
 from afms_cli.models.bar2d import solve as bar2d
+from afms_cli.models.bar2d.dynamics import Dynamics
+from afms_cli.models.bar2d.integrate import integrate
+from afms_cli.models.bar2d.model import build_model
 from tests.helpers import CONFIGS, invoke
 
 # --- the tethered heaved filament: Sp = 2, c_par / c_perp = 1/2, clamped angle -----------------------------
@@ -177,9 +180,9 @@ def test_a_tethered_root_stays_at_its_x_and_the_fluid_force_is_what_holds_it():
     x-force the fluid exerts (physics.bar_joint.fluid_force, summed bar by bar) equals the generalised force
     of the held coordinate x_0 (b - A q_dot of the assembled system), to round-off."""
     case = Bar2DCommandCase.model_validate(headed())
-    model = bar2d.build_model(case)
-    run = bar2d.integrate(model, case)
-    dynamics = bar2d.Dynamics(model)
+    model = build_model(case)
+    run = integrate(model, case)
+    dynamics = Dynamics(model)
     radius = model.chain.head_radius
     root_x = run.q[:, 0] + radius * np.cos(run.q[:, 2])
     assert np.abs(root_x - root_x[0]).max() < 1e-12 * radius
@@ -262,7 +265,7 @@ def test_bending_stiffness_is_the_modulus_route_to_round_off():
     del raw["material"]["youngs_modulus"]
     by_modulus, by_stiffness = Bar2DCommandCase.model_validate(DRIVEN), Bar2DCommandCase.model_validate(raw)
     assert by_stiffness.flagellum.bending_stiffness == pytest.approx(10e6 * I_root, rel=1e-12)  # 12 digits kept
-    a, b = bar2d.build_model(by_modulus), bar2d.build_model(by_stiffness)
+    a, b = build_model(by_modulus), build_model(by_stiffness)
     assert np.allclose(b.chain.stiffness, a.chain.stiffness, rtol=1e-14, atol=0)  # round-off of B / I_1 * I_i
     assert np.array_equal(b.chain.damping, a.chain.damping)  # eta I_i, I from the section in both
     assert b.modulus == pytest.approx(a.modulus, rel=1e-14)

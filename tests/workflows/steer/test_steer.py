@@ -171,7 +171,7 @@ def test_the_jacobian_with_a_magnet_matches_finite_differences():
 
     from afms_cli.models.bar2d.case import Bar2DCase
     from afms_cli.workflows.steer.case import SteerFile
-    from afms_cli.models.bar2d import solve as bar2d
+    from afms_cli.models.bar2d.model import build_model
 
     from afms_cli.workflows.steer import dynamics as steering_solver
 
@@ -181,7 +181,7 @@ def test_the_jacobian_with_a_magnet_matches_finite_differences():
     raw = copy.deepcopy(SWIMMER)
     raw["actuation"] = {"frequency": "1000 Hz"}
     case = Bar2DCase.model_validate(raw)
-    base = bar2d.build_model(case)
+    base = build_model(case)
     actuation = steering_solver.Actuation(steering_solver.schedules(spec))
     model = dataclasses.replace(base, force_x=steering_solver.CarriedForce(actuation, 0, base.scales.force),
                                 force_y=steering_solver.CarriedForce(actuation, 1, base.scales.force),
