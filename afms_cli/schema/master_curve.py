@@ -145,16 +145,51 @@ class MasterSource(Section):
 class RederivesMaterial:
     """Mixin of the case models whose material may come from a master curve (Beam1DCase, Bar2DCase).
 
-    The case's validator writes E and the damping derived at its frequency into the validated case; a
-    `model_copy(update=...)` would keep them though the update may change the frequency, so a copy of a
-    master-curve case is validated again from its normalised form (which re-derives them).
+    The case is built with E and the damping derived at its frequency (`validated_with_master_values`, in
+    the case's wrap validator); a `model_copy(update=...)` would keep them though the update may change
+    the frequency, so a copy of a master-curve case is validated again from its normalised form (which
+    re-derives them).
     """
 
     def model_copy(self, *, update=None, deep: bool = False):
+        """pydantic's model_copy; a master-curve case with an update is validated again (class docstring)."""
         copied = super().model_copy(update=update, deep=deep)
         if update and getattr(self.material, "master", None) is not None:
             return type(self).model_validate(copied.model_dump(mode="json", exclude_none=True))
         return copied
+
+
+def validated_with_master_values(case, handler, fields: tuple[str, ...]):
+    """A case built with its master-curve material's `fields` derived at its frequency, for a wrap validator.
+
+    Used as `@model_validator(mode="wrap")` of a case model whose material may come from a master curve:
+    the validated case carries E and the damping (what the solver reads), and no validated case is ever
+    changed afterwards (the case models are frozen).
+
+    Parameters
+    ----------
+    case : pydantic model
+        The case validated as given (the wrap validator's `handler(data)`), with `material` and `actuation`.
+    handler : callable
+        The wrap validator's handler: builds the case again from its fields, the material replaced.
+    fields : tuple of str
+        Of youngs_modulus, loss_factor, viscosity: what the model takes from the curve (with_master_values).
+
+    Returns
+    -------
+    The case itself when its material has no master curve; else the case built again from the fields it
+    was given (the same objects), its material with the derived values.
+
+    Raises
+    ------
+    ValueError
+        From with_master_values: a value given that is not the curve's, or no frequency to evaluate at.
+    """
+    material = getattr(case, "material", None)
+    if material is None or material.master is None:
+        return case
+    derived = with_master_values(material, case.actuation.frequency, fields)
+    return handler({name: getattr(case, name) for name in case.model_fields_set} | {"material": derived})
 
 
 def evaluation_frequency(material, actuation_frequency: float | None, where: str = "material.at") -> float:

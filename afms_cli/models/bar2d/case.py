@@ -1,9 +1,10 @@
 """Pydantic model of an `afms bar2d` case: the 2D bar-joint swimmer of Chapter 4 (Sec 4.3-4.5, App. B, C).
 
 Sections: fluid, head, flagellum, material, drag, actuation, flow, initial, numerics, outputs. Each refuses
-unknown keys; quantities carry units (cases.quantities). The checks that need several sections at once
-(a taper that makes a bar's width non-positive, one K per bar, an actuation that is consistent) are in
-Bar2DCase's validator, so a bad case is refused before anything runs.
+unknown keys; quantities carry units (schema.quantities). The checks that need several sections at once
+(a taper that makes a bar's width non-positive, one K per bar, an actuation that is consistent) are
+Bar2DCase's validators, one per check, so a bad case is refused before anything runs. A validated case is
+frozen and never changed: a master-curve material's E and eta are derived while the case is built.
 
 Bar2DCase is the swimmer (what afms steer and afms fitk build on, their forcing coming from a schedule or
 an FSI row); Bar2DCommandCase, the case of `afms bar2d` itself, also refuses a case with no forcing at all.
@@ -17,7 +18,7 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import Discriminator, Field, Tag, ValidationInfo, model_serializer, model_validator
 
 from afms_cli.schema.k_formula import KFormula
-from afms_cli.schema.master_curve import MasterSource, RederivesMaterial, with_master_values
+from afms_cli.schema.master_curve import MasterSource, RederivesMaterial, validated_with_master_values
 from afms_cli.schema.common import PrescribedHeadMotion
 from afms_cli.schema.section import Section
 from afms_cli.schema.section import Title
@@ -103,9 +104,9 @@ class Bar2DFlagellum(Section):
 class Bar2DMaterial(MasterSource):
     """Kelvin-Voigt material of the joints (Eq 4.35): modulus E and viscosity eta.
 
-    With `master` (a DMA master curve, cases.materials), E and eta = gamma E / (2 pi f) (Eq 5.1) come from
-    the curve at `at`, filled in by the case's validator. E may be left out when the flagellum gives its
-    bending_stiffness (checked by the case's validator, which sees both sections).
+    With `master` (a DMA master curve, schema.master_curve), E and eta = gamma E / (2 pi f) (Eq 5.1) come
+    from the curve at `at`: the case is built with them (Bar2DCase's wrap validator). E may be left out when
+    the flagellum gives its bending_stiffness (checked by the case's validators, which see both sections).
     """
 
     youngs_modulus: Modulus | None = Field(None, title="storage modulus E (or give flagellum.bending_stiffness)")
@@ -355,8 +356,12 @@ class Bar2DCase(RederivesMaterial, Section):
     numerics: Bar2DNumerics = Bar2DNumerics()
     outputs: Bar2DOutputs = Bar2DOutputs()
 
+    # The checks that need several sections, in this order (the first that fails is reported). Pydantic runs a
+    # model's validators in the order they are defined; _material_from_master (a wrap validator) builds the
+    # case again with the material's derived values, so every check after it sees them.
+
     @model_validator(mode="after")
-    def _across_sections(self):
+    def _one_source_of_stiffness(self):
         stiffness = self.flagellum.bending_stiffness
         if stiffness is not None and self.material.master is not None:
             raise ValueError("flagellum.bending_stiffness: the master-curve material (material.from) gives E; "
@@ -367,9 +372,16 @@ class Bar2DCase(RederivesMaterial, Section):
         if stiffness is None and self.material.master is None and self.material.youngs_modulus is None:
             raise ValueError("material.youngs_modulus: missing (required), or give material.from (a master-curve "
                              "file) or flagellum.bending_stiffness (E I)")
-        if self.material.master is not None:  # Sec 5.2: E and eta from the master curve at the frequency
-            material = with_master_values(self.material, self.actuation.frequency, ("youngs_modulus", "viscosity"))
-            object.__setattr__(self, "material", material)  # the validated case carries the derived values
+        return self
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _material_from_master(cls, data: Any, handler):
+        """Sec 5.2: E and eta from the master curve at the frequency, in the case as it is built."""
+        return validated_with_master_values(handler(data), handler, ("youngs_modulus", "viscosity"))
+
+    @model_validator(mode="after")
+    def _taper_keeps_widths_positive(self):
         bars, flagellum = self.numerics.bars, self.flagellum
         last_X = (bars - 1) / bars  # Eq 4.39 at the last bar's root
         tip_factor = 1.0 - flagellum.taper * last_X**flagellum.taper_power
@@ -377,23 +389,45 @@ class Bar2DCase(RederivesMaterial, Section):
             raise ValueError(f"flagellum.taper {flagellum.taper:g} makes bar {bars}'s width non-positive "
                              f"(W_y0 x {tip_factor:.3g}, Eq 4.39 with {bars} bars): use taper < "
                              f"{1.0 / last_X**flagellum.taper_power:.4g}")
+        return self
+
+    @model_validator(mode="after")
+    def _slender(self):
+        flagellum = self.flagellum
         if flagellum.width >= flagellum.length:
             raise ValueError(f"flagellum.width ({flagellum.width:g} m) must be below its length ({flagellum.length:g} m): "
                              "slender-body drag (Eq 4.12/4.20) needs ln(2L/W) well above 0")
+        return self
+
+    @model_validator(mode="after")
+    def _schedules_start_within_the_run(self):
         for name in ("force_x", "force_y", "torque"):
             component = getattr(self.actuation, name)
             for segment in getattr(component, "schedule", None) or []:
                 if segment.periods[0] >= self.numerics.periods:
                     raise ValueError(f"actuation.{name}: the segment [{segment.periods[0]:g}, {segment.periods[1]:g}] "
                                      f"starts after the run ends (numerics.periods = {self.numerics.periods})")
+        return self
+
+    @model_validator(mode="after")
+    def _centreline_instants_are_samples(self):
         if self.outputs.centreline_instants > self.numerics.samples_per_period:
             raise ValueError(f"outputs.centreline_instants ({self.outputs.centreline_instants}) must be <= "
                              f"numerics.samples_per_period ({self.numerics.samples_per_period})")
+        return self
+
+    @model_validator(mode="after")
+    def _one_value_per_bar(self):
+        bars = self.numerics.bars
         for name in ("K", "c_par", "c_perp"):
             value = getattr(self.drag, name)
             if isinstance(value, list) and len(value) != bars:
                 raise ValueError(f"drag.{name} has {len(value)} values; give one per bar ({bars}) or a single value")
-        formula = self.drag.K if isinstance(self.drag.K, KFormula) else None
+        return self
+
+    @model_validator(mode="after")
+    def _k_formula_fits_the_case(self):
+        formula, flagellum = self.drag.K if isinstance(self.drag.K, KFormula) else None, self.flagellum
         if formula is not None and formula.second_moment is not None and flagellum.section == "rectangular" \
                 and formula.second_moment != flagellum.second_moment:
             raise ValueError(f"drag.K: the formula {formula.name or ''} holds for second_moment {formula.second_moment}, "
@@ -403,19 +437,32 @@ class Bar2DCase(RederivesMaterial, Section):
             named = f" {formula.name}" if formula.name else ""
             raise ValueError(f"drag.K: the formula{named} is in beta = mu f / E, which needs material.youngs_modulus "
                              "(flagellum.bending_stiffness gives E I, not E)")
+        return self
+
+    @model_validator(mode="after")
+    def _amplitudes_below_the_length(self):
+        length = self.flagellum.length
         amplitudes = {"actuation.target_y0a": self.actuation.target_y0a,
                       "actuation.head_motion.y0a": getattr(self.actuation.head_motion, "y0a", None)}
         for name, amplitude in amplitudes.items():
-            if amplitude is not None and amplitude >= flagellum.length:
-                raise ValueError(f"{name} ({amplitude:g} m) must be below flagellum.length ({flagellum.length:g} m): "
+            if amplitude is not None and amplitude >= length:
+                raise ValueError(f"{name} ({amplitude:g} m) must be below flagellum.length ({length:g} m): "
                                  "an oscillation larger than the flagellum is outside the model")
-        if self.head.shape == "cylinder" and self.head.depth is None and flagellum.depth is None:
+        return self
+
+    @model_validator(mode="after")
+    def _cylinder_head_has_drag(self):
+        if self.head.shape == "cylinder" and self.head.depth is None and self.flagellum.depth is None:
             raise ValueError("a cylinder head needs head.depth (W_z) when the flagellum is circular")
         if self.head.shape == "cylinder":
             reynolds = 2.0 * self.fluid.density * self.head.reynolds_speed * self.head.radius / self.fluid.viscosity
             if 0.5 - EULER_GAMMA - math.log(reynolds / 8.0) <= 0.0:
                 raise ValueError(f"head: Eq 4.28 has no positive drag at head Reynolds number {reynolds:.3g} "
                                  "(it needs Re < 7.4, and Re << 1 to hold)")
+        return self
+
+    @model_validator(mode="after")
+    def _head_motion_is_supported(self):
         if self.actuation.head_motion is not None:
             if self.numerics.formulation == "full":
                 raise ValueError("numerics.formulation full takes a head force, not a prescribed head_motion")

@@ -7,11 +7,11 @@ and hashed for the run store.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from afms_cli.schema.master_curve import MasterSource, RederivesMaterial, with_master_values
+from afms_cli.schema.master_curve import MasterSource, RederivesMaterial, validated_with_master_values
 from afms_cli.schema.quantities import (
     DensityOrZero,
     Length,
@@ -52,8 +52,8 @@ class Flagellum(Section):
 class Material(MasterSource):
     """Kelvin-Voigt viscoelastic material (Eq 3.8): modulus, density and damping.
 
-    With `master` (a DMA master curve, cases.materials), E and the loss factor come from the curve at
-    `at` (Sec 5.2), filled in by the case's own validator.
+    With `master` (a DMA master curve, schema.master_curve), E and the loss factor come from the curve at
+    `at` (Sec 5.2): the case is built with them (Beam1DCase's wrap validator).
     """
 
     youngs_modulus: Modulus | None = Field(None, title="Young's (storage) modulus E")
@@ -170,9 +170,19 @@ class Beam1DCase(RederivesMaterial, Section):
         missing = [name for name, section in physical.items() if section is None]
         if missing:
             raise ValueError(f"missing section(s): {', '.join(missing)} (or give 'groups')")
-        if self.material.master is not None:  # Sec 5.2: E and gamma from the master curve at the frequency
-            material = with_master_values(self.material, self.actuation.frequency, ("youngs_modulus", "loss_factor"))
-            object.__setattr__(self, "material", material)  # the validated case carries the derived values
+        return self
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _material_from_master(cls, data: Any, handler):
+        """Sec 5.2: E and gamma from the master curve at the frequency, in the case as it is built."""
+        return validated_with_master_values(handler(data), handler, ("youngs_modulus", "loss_factor"))
+
+    @model_validator(mode="after")
+    def _physical_consistent(self):
+        """The checks of a physical swimmer (not 'groups'), with the material's derived values."""
+        if self.groups is not None:
+            return self
         flagellum, method = self.flagellum, self.numerics.method
         motion = self.actuation.head_motion
         if isinstance(motion, PrescribedHeadMotion) and motion.y0a >= flagellum.length:

@@ -56,7 +56,11 @@ TurnRate = quantity("turn rate (angle per period)", "deg", gt=0.0, bare_allowed=
 
 
 class Segment(Section):
-    """One piece of an actuator's schedule: a constant or a linear ramp over [start, stop] periods."""
+    """One piece of an actuator's schedule: a constant or a linear ramp over [start, stop] periods.
+
+    `value` and `ramp` are read in the actuator's unit (ACTUATORS): a validated segment holds them in
+    canonical units (N, N m, T; angles in degrees).
+    """
 
     actuator: Literal["acoustic_force", "acoustic_angle", "force_x", "force_y", "torque", "field_angle",
                       "field_strength"] = Field(title="which actuator")
@@ -64,22 +68,25 @@ class Segment(Section):
     value: Any = Field(None, title="constant value")
     ramp: tuple[Any, Any] | None = Field(None, title="[value at start, value at stop]")
 
-    @model_validator(mode="after")
-    def _parse(self):
-        start, stop = self.periods
+    @model_validator(mode="wrap")
+    @classmethod
+    def _in_the_actuators_unit(cls, data: Any, handler):
+        """The segment validated as given, checked, then built again with its values in the actuator's unit."""
+        segment = handler(data)
+        start, stop = segment.periods
         if not stop > start:
             raise ValueError(f"periods [{start:g}, {stop:g}]: stop must be after start")
-        if (self.value is None) == (self.ramp is None):
+        if (segment.value is None) == (segment.ramp is None):
             raise ValueError("give exactly one of 'value' and 'ramp'")
-        adapter = TypeAdapter(ACTUATORS[self.actuator])
+        adapter = TypeAdapter(ACTUATORS[segment.actuator])
         try:
-            if self.value is not None:
-                object.__setattr__(self, "value", adapter.validate_python(self.value))
+            if segment.value is not None:
+                parsed = {"value": adapter.validate_python(segment.value)}
             else:
-                object.__setattr__(self, "ramp", tuple(adapter.validate_python(v) for v in self.ramp))
+                parsed = {"ramp": tuple(adapter.validate_python(v) for v in segment.ramp)}
         except ValidationError as error:
-            raise ValueError(f"{self.actuator}: {error.errors()[0]['msg'].removeprefix('Value error, ')}") from None
-        return self
+            raise ValueError(f"{segment.actuator}: {error.errors()[0]['msg'].removeprefix('Value error, ')}") from None
+        return handler({name: getattr(segment, name) for name in segment.model_fields_set} | parsed)
 
     def ends(self) -> tuple[float, float]:
         """Values at start and stop (canonical units)."""
