@@ -17,16 +17,17 @@ from pathlib import Path
 
 import numpy as np
 
+from afms_cli.engine.progress import progress_bar, quiet
 from afms_cli.units import round_significant
+from afms_cli.workflows.sweep import chunks
 
 
 def optimise(sweep, partial: Path, metadata: dict, executor, progress):
-    """Run (or resume) the sweep's optimisation; returns a sweep.Outcome (table of every evaluation)."""
+    """Run (or resume) the sweep's optimisation; returns its SweepPoints (the table of every evaluation)."""
     import pyarrow.parquet as pq
     from scipy.optimize import differential_evolution
 
     from afms_cli.engine.store import write_arrow_table
-    from afms_cli.workflows.sweep.run import Outcome, _bar, _chunk_table, _concat, _messages_from, _point_task
 
     settings = sweep.optimisation
     parameters = sweep.parameters
@@ -42,7 +43,7 @@ def optimise(sweep, partial: Path, metadata: dict, executor, progress):
             stored[tuple(row[p.parameter] for p in parameters)] = row
     state = {"call": 0, "evaluated": 0, "reused": 0, "start": 0}
     history: list[dict] = []
-    bar = _bar(settings.generations + 1, 0, progress)
+    bar = progress_bar(what="afms sweep", unit="generation", total=settings.generations + 1, enabled=progress is not quiet)
 
     def energy(row: dict) -> float:
         value = row.get(objective)
@@ -58,12 +59,12 @@ def optimise(sweep, partial: Path, metadata: dict, executor, progress):
         state["start"] += len(trials)
         if not (partial / name).is_file():
             missing = sorted({trial for trial in trials if trial not in stored})
-            rows_by_trial = _solve(sweep, missing, executor, _point_task)
+            rows_by_trial = _solve(sweep, missing, executor)
             state["evaluated"] += len(missing)
             rows = [rows_by_trial.get(trial) or stored[trial] for trial in trials]
             columns = {p.parameter: np.array([trial[i] for trial in trials]) for i, p in enumerate(parameters)}
             clean = [{k: v for k, v in row.items() if k not in ("point", "evaluation_call", *columns)} for row in rows]
-            table = _chunk_table(sweep, start, start + len(trials), columns, clean)
+            table = chunks.chunk_table(sweep, start, start + len(trials), columns, clean)
             import pyarrow as pa
 
             table = table.append_column("evaluation_call", pa.array(np.full(len(trials), state["call"] - 1)))
@@ -98,7 +99,7 @@ def optimise(sweep, partial: Path, metadata: dict, executor, progress):
     finally:
         bar.close()
     tables = [pq.read_table(path) for path in sorted(partial.glob("gen-*.parquet"))]
-    table = _concat(tables)
+    table = chunks.concat_chunks(tables)
     best = stored[actual(result.x)]
     if best.get("error") is not None or best.get(objective) is None:
         from afms_cli.errors import SolverError
@@ -124,10 +125,9 @@ def optimise(sweep, partial: Path, metadata: dict, executor, progress):
     route = {"route": f"{sweep.command} solve_point, one case at a time (differential_evolution, seed {settings.seed})"}
     if state["reused"]:
         progress(f"resumed: {state['reused']} stored evaluations replayed")
-    return Outcome(table, state["evaluated"], table.num_rows - state["evaluated"], route,
-                   _messages_from(partial),
-                   {"result": {"optimum": optimum}, "tables": {"history": history_columns} if history else {},
-                    "files": files})
+    return chunks.SweepPoints(table, state["evaluated"], table.num_rows - state["evaluated"], route,
+                              chunks.warning_messages(partial), optimum=optimum,
+                              history=history_columns if history else None, texts=files)
 
 
 def _check_first_population(rows: list[dict], objective: str) -> None:
@@ -143,7 +143,7 @@ def _check_first_population(rows: list[dict], objective: str) -> None:
                       "optimise one of its results")
 
 
-def _solve(sweep, trials: list[tuple], executor, point_task) -> dict[tuple, dict]:
+def _solve(sweep, trials: list[tuple], executor) -> dict[tuple, dict]:
     """Solve distinct trials in parallel; returns trial -> row."""
     if not trials:
         return {}
@@ -151,8 +151,8 @@ def _solve(sweep, trials: list[tuple], executor, point_task) -> dict[tuple, dict
     jobs = max(1, executor.execution.jobs)
     size = max(1, math.ceil(len(trials) / (4 * jobs)))
     pieces = [list(range(i, min(len(trials), i + size))) for i in range(0, len(trials), size)]
-    results = executor.map_list(point_task, [(sweep.command, sweep.base_raw, [overrides[i] for i in piece])
-                                             for piece in pieces])
+    results = executor.map(chunks.point_task, [(sweep.command, sweep.base_raw, [overrides[i] for i in piece])
+                                          for piece in pieces])
     out = {}
     for piece, rows in zip(pieces, results):
         for i, row in zip(piece, rows):

@@ -167,9 +167,9 @@ def test_two_processes_at_once_leave_one_consistent_result(tmp_path):
 
 
 def test_interrupted_sweep_keeps_its_chunks_and_resumes(tmp_path, monkeypatch):
-    import afms_cli.workflows.sweep.run as sweep_module
+    import afms_cli.workflows.sweep.chunks as chunks_module
 
-    original, calls = sweep_module._point_task, {"n": 0}
+    original, calls = chunks_module.point_task, {"n": 0}
 
     def interrupted(*args):
         calls["n"] += 1
@@ -177,10 +177,10 @@ def test_interrupted_sweep_keeps_its_chunks_and_resumes(tmp_path, monkeypatch):
             raise KeyboardInterrupt
         return original(*args)
 
-    monkeypatch.setattr(sweep_module, "_point_task", interrupted)
+    monkeypatch.setattr(chunks_module, "point_task", interrupted)
     with pytest.raises(KeyboardInterrupt):
         api.sweep(point_sweep(), runs_root=tmp_path, jobs=1)
-    monkeypatch.setattr(sweep_module, "_point_task", original)
+    monkeypatch.setattr(chunks_module, "point_task", original)
     partial = next((tmp_path / "sweep").glob(".partial-*"))
     assert len(list(partial.glob("chunk-*.parquet"))) == 3
     resumed = api.sweep(point_sweep(), runs_root=tmp_path, jobs=1)
@@ -372,10 +372,10 @@ def test_optimisation_is_seeded_and_reports_its_history(tmp_path):
 
 
 def test_interrupted_optimisation_resumes_to_the_same_optimum(tmp_path, monkeypatch):
-    import afms_cli.workflows.sweep.run as sweep_module
+    import afms_cli.workflows.sweep.chunks as chunks_module
 
     reference = api.sweep(optimisation(), runs_root=tmp_path / "reference", jobs=1)
-    original, calls = sweep_module._point_task, {"n": 0}
+    original, calls = chunks_module.point_task, {"n": 0}
 
     def interrupted(*args):
         calls["n"] += 1
@@ -383,10 +383,10 @@ def test_interrupted_optimisation_resumes_to_the_same_optimum(tmp_path, monkeypa
             raise KeyboardInterrupt
         return original(*args)
 
-    monkeypatch.setattr(sweep_module, "_point_task", interrupted)
+    monkeypatch.setattr(chunks_module, "point_task", interrupted)
     with pytest.raises(KeyboardInterrupt):
         api.sweep(optimisation(), runs_root=tmp_path / "runs", jobs=1)
-    monkeypatch.setattr(sweep_module, "_point_task", original)
+    monkeypatch.setattr(chunks_module, "point_task", original)
     resumed = api.sweep(optimisation(), runs_root=tmp_path / "runs", jobs=1)
     assert resumed.result["points_cached"] > 0
     assert resumed.result["optimum"] == reference.result["optimum"]
