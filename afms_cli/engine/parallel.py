@@ -58,7 +58,8 @@ class ParallelExecutor:
         self.execution = execution
         self.client = client
 
-    def as_completed(self, function: Callable, arguments: list[tuple], ordered: bool = False) -> Iterator[tuple[int, Any]]:
+    def as_completed(self, function: Callable, arguments: list[tuple],
+                     ordered: bool = False) -> Iterator[tuple[int, Any]]:
         """(i, function(*arguments[i])) for every i, as the calls finish (in order of i with `ordered`).
 
         Parameters

@@ -133,7 +133,7 @@ def compute(loaded: LoadedSweep, context: RunContext) -> Outcome:
     else:
         partial.mkdir(exist_ok=True)
         if sweep.optimisation is not None:
-            from afms_cli.workflows.sweep.optimise import optimise  # it loads pyarrow: not for a cached answer
+            from afms_cli.workflows.sweep.optimise import optimise  # imported here: a cached answer skips its pyarrow
 
             points = optimise(sweep, partial, metadata, executor, progress)
         else:
