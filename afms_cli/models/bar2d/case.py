@@ -427,7 +427,8 @@ class Bar2DCase(RederivesMaterial, Section):
 
     @model_validator(mode="after")
     def _k_formula_fits_the_case(self):
-        formula, flagellum = self.drag.K if isinstance(self.drag.K, KFormula) else None, self.flagellum
+        formula = self.drag.K if isinstance(self.drag.K, KFormula) else None
+        flagellum = self.flagellum
         if formula is not None and formula.second_moment is not None and flagellum.section == "rectangular" \
                 and formula.second_moment != flagellum.second_moment:
             raise ValueError(f"drag.K: the formula {formula.name or ''} holds for second_moment {formula.second_moment}, "

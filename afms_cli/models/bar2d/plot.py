@@ -91,6 +91,7 @@ def _groups(table) -> list[tuple[tuple, object]]:
 
 
 def _same(a, b) -> bool:
+    """Whether two scan values (or None) are the same point."""
     if a is None or b is None:
         return a is None and b is None
     return math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=0.0)
@@ -131,6 +132,7 @@ def _headline(result: dict) -> str:
 
 
 def _head_radius(result: dict, key: tuple) -> float:
+    """A line's head radius (um; 0 headless), from its point's summary or the result's."""
     value = _point(result, key).get("head_radius_um", result.get("head_radius_um"))
     return float(value or 0.0)
 
@@ -186,11 +188,13 @@ def _shape_box(shapes: list[dict], radius: float) -> np.ndarray:
 
 
 def _union(boxes) -> np.ndarray:
+    """The box (xmin, ymin, xmax, ymax) holding all the boxes."""
     boxes = np.asarray(list(boxes), float)
     return np.concatenate([boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)])
 
 
 def _size(box: np.ndarray) -> float:
+    """A box's larger side."""
     return float(max(box[2] - box[0], box[3] - box[1]))
 
 
@@ -215,6 +219,7 @@ def _zoom_boxes(whole: np.ndarray, last: dict, swimmer: float) -> list[np.ndarra
 
 
 def _pad(box: np.ndarray) -> np.ndarray:
+    """The box grown by ZOOM_MARGIN of its size on every side."""
     margin = ZOOM_MARGIN * max(_size(box), 1e-9)
     return box + margin * np.array([-1, -1, 1, 1])
 
@@ -223,19 +228,63 @@ def _pad(box: np.ndarray) -> np.ndarray:
 
 
 def _trajectory(folder: Path, trajectory, centreline, result: dict) -> str:
-    from matplotlib.figure import Figure
-    from matplotlib.patches import Circle, Rectangle
+    """Draw ``trajectory.png``: each line's path, its shapes in the last period, and zoom panels if needed.
 
+    Parameters
+    ----------
+    folder : Path
+        The run folder the PNG is written into.
+    trajectory : DataFrame
+        ``trajectory.parquet`` (x_um, y_um, period, t_s; series / scan_value columns for several lines).
+    centreline : DataFrame or None
+        ``centreline.parquet``: the nodes at the instants of the last period (None: no shapes drawn).
+    result : dict
+        The summary's result (head radii, V_ave and y0a per line, the scan's parameter and unit).
+
+    Returns
+    -------
+    str
+        The file name written.
+
+    The steps (the module docstring says why): every line gets a colour and its shapes (`_shapes`); the
+    extents of everything, of each line's last period and of one swimmer decide the zoom panels
+    (`_extents`, `_zoom_boxes`); the figure holds the whole path and the zoom panels (`_panels`), each
+    drawing the same paths and shapes (`_draw_swimmers`), the zoomed regions outlined on the whole path
+    (`_frame_zooms`); the legend (`_trajectory_legend`) and the title close it.
+    """
     lines = _groups(trajectory)
-    paths = dict(lines)
     colours = {key: f"C{i % 10}" for i, (key, _) in enumerate(lines)}
     shaped = _groups(centreline) if centreline is not None else []
     for key, _ in shaped:
         colours.setdefault(key, f"C{len(colours) % 10}")
     radii = {key: _head_radius(result, key) for key in colours}
+    paths = dict(lines)
     shapes = {key: _shapes(part, paths.get(key), radii[key]) for key, part in shaped}
 
-    # extents: everything, each line's last period, one swimmer
+    whole, last, swimmer = _extents(lines, shapes, radii)
+    zooms = _zoom_boxes(whole, last, swimmer)
+    fig, axes = _panels(whole, len(zooms))
+    for ax in axes:
+        _draw_swimmers(ax, lines, shapes, colours, radii)
+        ax.set_aspect("equal", adjustable="datalim" if ax is axes[0] else "box")
+        ax.set_xlabel("x (um)")
+        ax.set_ylabel("y (um)")
+    _frame_zooms(axes, zooms, last, result)
+    _trajectory_legend(fig, axes[0], colours, radii, shapes, result)
+    fractions = sorted({round(shape["fraction"], 3) for line_shapes in shapes.values() for shape in line_shapes})
+    subtitle = "head centre" if any(radii.values()) else "driven end (headless)"
+    if fractions:
+        subtitle += "; shapes at t/T = " + ", ".join(f"{f:.3g}" for f in fractions) + " of the last period, fainter = earlier"
+    fig.suptitle(f"{_headline(result)}\n{subtitle}", fontsize=8)
+    return save(fig, folder, "trajectory.png")
+
+
+def _extents(lines, shapes: dict, radii: dict) -> tuple[np.ndarray, dict, float]:
+    """Boxes (xmin, ymin, xmax, ymax) of everything drawn and of each line's last period, and one swimmer's size.
+
+    The last period of a line is its path over the last period with its shapes and head; the swimmer's
+    size (um) is the largest extent of one shape with its head.
+    """
     boxes, last, swimmer = [], {}, 0.0
     for key, part in lines:
         xy = part[["x_um", "y_um"]].to_numpy(float)
@@ -249,38 +298,47 @@ def _trajectory(folder: Path, trajectory, centreline, result: dict) -> str:
             boxes.append(box)
             last[key] = _union([last[key], box]) if key in last else box
             swimmer = max(swimmer, max(_size(_shape_box([shape], radii[key])) for shape in line_shapes))
-    whole = _union(boxes)
-    zooms = _zoom_boxes(whole, last, swimmer)
+    return _union(boxes), last, swimmer
 
-    # layout: the whole path, and the zoom panels beside it or below it when it is wide
-    n = len(zooms)
+
+def _panels(whole: np.ndarray, n: int):
+    """The figure and its axes: the whole path, then n zoom panels beside it (below it when it is wide)."""
+    from matplotlib.figure import Figure
+
     if not n:
         fig, ax = figure()
-        axes = [ax]
-    else:
-        wide = (whole[2] - whole[0]) > WIDE_PATH * max(whole[3] - whole[1], 1e-9)
-        mosaic = [["whole"] * n, [f"zoom{i}" for i in range(n)]] if wide else [["whole"] + [f"zoom{i}" for i in range(n)]]
-        size = (max(6.4, 3.4 * n), 7.0) if wide else (4.6 + 3.4 * n, 4.6)
-        fig = Figure(figsize=size, layout="constrained")  # as plots.common.figure, with several panels
-        named = fig.subplot_mosaic(mosaic, height_ratios=[1, 1.3] if wide else None)
-        axes = [named["whole"]] + [named[f"zoom{i}"] for i in range(n)]
+        return fig, [ax]
+    wide = (whole[2] - whole[0]) > WIDE_PATH * max(whole[3] - whole[1], 1e-9)
+    mosaic = [["whole"] * n, [f"zoom{i}" for i in range(n)]] if wide else [["whole"] + [f"zoom{i}" for i in range(n)]]
+    size = (max(6.4, 3.4 * n), 7.0) if wide else (4.6 + 3.4 * n, 4.6)
+    fig = Figure(figsize=size, layout="constrained")  # as plotting.figure, with several panels
+    named = fig.subplot_mosaic(mosaic, height_ratios=[1, 1.3] if wide else None)
+    return fig, [named["whole"]] + [named[f"zoom{i}"] for i in range(n)]
 
-    for ax in axes:
-        for key, part in lines:
-            ax.plot(part["x_um"], part["y_um"], lw=0.8, color=colours[key])
-        for key, line_shapes in shapes.items():
-            for shape in line_shapes:
-                alpha = 0.3 + 0.7 * (shape["fraction"] if len(line_shapes) > 1 else 1.0)
-                nodes = shape["nodes"]
-                ax.plot(nodes[:, 0], nodes[:, 1], lw=1.4, color=colours[key], alpha=alpha, solid_capstyle="round")
-                if shape["centre"] is not None:
-                    ax.add_patch(Circle(shape["centre"], radii[key], facecolor=colours[key], edgecolor=colours[key],
-                                        alpha=alpha * 0.35, lw=1.0))
-                else:  # headless: the driven end
-                    ax.plot(*nodes[0], "o", ms=2.5, color=colours[key], alpha=alpha)
-        ax.set_aspect("equal", adjustable="datalim" if ax is axes[0] else "box")
-        ax.set_xlabel("x (um)")
-        ax.set_ylabel("y (um)")
+
+def _draw_swimmers(ax, lines, shapes: dict, colours: dict, radii: dict) -> None:
+    """Each line's path (thin), and its shapes (thick, fainter for earlier instants) with the head or driven end."""
+    from matplotlib.patches import Circle
+
+    for key, part in lines:
+        ax.plot(part["x_um"], part["y_um"], lw=0.8, color=colours[key])
+    for key, line_shapes in shapes.items():
+        for shape in line_shapes:
+            alpha = 0.3 + 0.7 * (shape["fraction"] if len(line_shapes) > 1 else 1.0)
+            nodes = shape["nodes"]
+            ax.plot(nodes[:, 0], nodes[:, 1], lw=1.4, color=colours[key], alpha=alpha, solid_capstyle="round")
+            if shape["centre"] is not None:
+                ax.add_patch(Circle(shape["centre"], radii[key], facecolor=colours[key], edgecolor=colours[key],
+                                    alpha=alpha * 0.35, lw=1.0))
+            else:  # headless: the driven end
+                ax.plot(*nodes[0], "o", ms=2.5, color=colours[key], alpha=alpha)
+
+
+def _frame_zooms(axes: list, zooms: list, last: dict, result: dict) -> None:
+    """Set each zoom panel to its region (padded) and title, and outline the region on the whole path."""
+    from matplotlib.patches import Rectangle
+
+    n = len(zooms)
     for i, box in enumerate(zooms):
         padded = _pad(box)
         zoom = axes[i + 1]
@@ -292,8 +350,10 @@ def _trajectory(folder: Path, trajectory, centreline, result: dict) -> str:
     if n:
         axes[0].set_title("whole trajectory", fontsize=8)
 
-    # legend: one entry per line, with its V_ave and y0a when there are several; for one line, what the
-    # thin path and the thick shapes are
+
+def _trajectory_legend(fig, ax, colours: dict, radii: dict, shapes: dict, result: dict) -> None:
+    """The legend below the panels: one entry per line with its V_ave and y0a when there are several; for
+    one line, what the thin path and the thick shapes are."""
     handles, labels = [], []
     for key in colours:
         label = _label(key, result)
@@ -302,25 +362,19 @@ def _trajectory(folder: Path, trajectory, centreline, result: dict) -> str:
         point = _point(result, key)
         if "V_ave_um_s" in point:
             label += f": V_ave = {point['V_ave_um_s']:.4g} um/s, y0a = {point.get('y0a_um', float('nan')):.3g} um"
-        handles.append(axes[0].plot([], [], color=colours[key], lw=1.4)[0])
+        handles.append(ax.plot([], [], color=colours[key], lw=1.4)[0])
         labels.append(label)
     if not handles and colours:
         colour = next(iter(colours.values()))
         end = "head centre" if any(radii.values()) else "driven end"
-        handles.append(axes[0].plot([], [], color=colour, lw=0.8)[0])
+        handles.append(ax.plot([], [], color=colour, lw=0.8)[0])
         labels.append(f"path of the {end}")
         if shapes:
-            handles.append(axes[0].plot([], [], color=colour, lw=1.4)[0])
+            handles.append(ax.plot([], [], color=colour, lw=1.4)[0])
             labels.append("centreline in the last period" + (" (with the head)" if any(radii.values()) else ""))
     if handles:
         columns = 1 if len(handles) > 3 or max(len(label) for label in labels) > 40 else len(handles)
         fig.legend(handles, labels, loc="outside lower center", ncol=columns, fontsize=7, frameon=False)
-    fractions = sorted({round(shape["fraction"], 3) for line_shapes in shapes.values() for shape in line_shapes})
-    subtitle = "head centre" if any(radii.values()) else "driven end (headless)"
-    if fractions:
-        subtitle += "; shapes at t/T = " + ", ".join(f"{f:.3g}" for f in fractions) + " of the last period, fainter = earlier"
-    fig.suptitle(f"{_headline(result)}\n{subtitle}", fontsize=8)
-    return save(fig, folder, "trajectory.png")
 
 
 # ------------------------------------------------------------------------------------------ speed

@@ -90,6 +90,7 @@ class Actuation:
     _last: tuple | None = None  # (t, head force, wave angle) of the latest call
 
     def value(self, name: str, t: float) -> float:
+        """Actuator `name` at time t (periods), SI (angles in rad): the controller's command, else the schedule."""
         commanded = self.commands.get(name)
         if commanded:
             period = min(int(math.floor(t + 1e-12)), max(commanded))
@@ -128,10 +129,12 @@ class CarriedForce:
     scale: float  # N per solver unit
 
     def value(self, t: float, harmonic_scale: float = 1.0) -> float:
+        """The head force's component at t (periods), solver units (harmonic_scale is not used)."""
         return self.actuation.head_force(t)[self.axis] * math.cos(2 * math.pi * t) / self.scale
 
     @property
     def harmonic_amplitude(self) -> float:
+        """0: the steering force is not a harmonic part bar2d could scale."""
         return 0.0
 
 
@@ -143,10 +146,12 @@ class DirectTorque:
     scale: float
 
     def value(self, t: float, harmonic_scale: float = 1.0) -> float:
+        """The scheduled torque at t (periods), solver units (harmonic_scale is not used)."""
         return self.actuation.value("torque", t) / self.scale
 
     @property
     def harmonic_amplitude(self) -> float:
+        """0: the torque has no harmonic part."""
         return 0.0
 
 
@@ -160,6 +165,7 @@ class SteeringFlow:
     phase: float  # rad
 
     def at(self, q: np.ndarray, lever: np.ndarray, t: float) -> bar_joint.Flow:
+        """The flow at the bars' midpoints and the root for state q at t (bar2d's FlowField.at, plus the wave's)."""
         angle = self.actuation.wave_angle(t)
         speed = -2 * math.pi * self.amplitude * math.sin(2 * math.pi * t + self.phase)  # dA/dt~
         u = np.array([speed * math.cos(angle), speed * math.sin(angle)])
