@@ -29,7 +29,7 @@ from afms_cli.engine.registry import COMMANDS, ModelCommand, case_models, model_
 from afms_cli.engine.store import RunStore, atomic_write_text, case_key, read_table, run_metadata
 from afms_cli.errors import CaseError
 from afms_cli.workflows.sweep.chunks import SweepPoints
-from afms_cli.workflows.sweep.case import load_sweep
+from afms_cli.workflows.sweep.load import load_sweep
 from afms_cli.workflows.sweep.partial import compute_points
 from afms_cli.workflows.sweep.summary import TABLE_FILE, run_outcome
 

@@ -530,7 +530,7 @@ def test_chunks_cut_under_another_plan_are_recomputed(tmp_path):
     reference = table_of(api.sweep(point_sweep(), runs_root=tmp_path / "reference", jobs=1))
     runs = tmp_path / "runs"
     import afms_cli.workflows.sweep.run as sweep_module
-    from afms_cli.workflows.sweep.case import load_sweep
+    from afms_cli.workflows.sweep.load import load_sweep
     from afms_cli.engine.store import case_key
 
     loaded = load_sweep(point_sweep(), sweep_module._case_model, sweep_module._ignored_sections)
