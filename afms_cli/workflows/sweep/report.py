@@ -16,7 +16,20 @@ import numpy as np
 
 
 def reductions(sweep, frame) -> list[dict]:
-    """One entry per `maximum` or `band` report of the sweep, computed from its table (a DataFrame)."""
+    """One entry per `maximum` or `band` report of the sweep, computed from its table.
+
+    Parameters
+    ----------
+    sweep : Sweep
+    frame : pandas.DataFrame
+        The sweep's table (failed points have null results).
+
+    Returns
+    -------
+    list of dict
+        Per report, its index ('report') and `maximum`'s or `widest_bands`' answer, or a 'problem' when the
+        table has no column of its value.
+    """
     out = []
     ok = frame  # failed points have null results: below any threshold, never a maximum
     for index, report in enumerate(sweep.reports):
@@ -33,7 +46,24 @@ def reductions(sweep, frame) -> list[dict]:
 
 
 def maximum(frame, x: str, value: str, lines: str | None, fit: str) -> dict:
-    """Largest `value` per (x, line); the power-law fit and the spread across lines if asked."""
+    """Largest `value` per (x, line); the power-law fit and the spread across lines if asked.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+    x, value : str
+        Columns: the parameter along which, and the result whose maximum.
+    lines : str or None
+        A column giving one line per value.
+    fit : {'none', 'power_law'}
+        'power_law': the least-squares line log10(max) = intercept + slope log10(x) over the positive maxima.
+
+    Returns
+    -------
+    dict
+        'maxima' (one record per (line, x)); with `fit`, 'fit' (slope, intercept, points, slope_stderr) and,
+        with `lines`, 'spread' ((max - min) / mean of the maxima across lines at each x).
+    """
     keys = [x] if lines is None else [lines, x]
     grouped = frame.groupby(keys, sort=True)[value].max().reset_index()
     result: dict = {"kind": "maximum", "x": x, "value": value, "lines": lines,
@@ -61,6 +91,20 @@ def widest_bands(frame, x: str, value: str, threshold: float, lines: str | None)
 
     At each x the value is the largest over the sweep's other axes (a sweep with only x and lines has one
     point there); a point whose value is null (failed) is below any threshold.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+    x, value : str
+        Columns: the parameter along which, and the result compared with `threshold`.
+    threshold : float
+    lines : str or None
+        A column giving one band per value.
+
+    Returns
+    -------
+    dict
+        'bands' (per line: low, high, width, relative_width, at_axis_edge; width 0 where none) and 'widest'.
     """
     groups = [(None, frame)] if lines is None else list(frame.groupby(lines, sort=True))
     bands = []
