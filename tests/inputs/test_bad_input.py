@@ -62,15 +62,33 @@ def refused(result, expected: str, runs: Path, code: int = 2) -> str:
 
 def never_solve(monkeypatch, *targets: str) -> None:
     """Make these solvers ('module' for its solve_point, or 'module:function') fail loudly if anything calls
-    them: the refusal must come before any work."""
+    them: the refusal must come before any work.
+
+    Every afms module is imported first, and every one holding the same function under any name is patched, so
+    the guard follows the function wherever a caller imported it from (the bar2d `integrate` that steer and fitk
+    call through their own names).
+    """
     import importlib
+    import pkgutil
+    import sys
+
+    import afms_cli
+
+    for module_info in pkgutil.walk_packages(afms_cli.__path__, "afms_cli."):
+        if not module_info.name.endswith("__main__"):  # running it would start the CLI
+            importlib.import_module(module_info.name)
 
     def fail(*args, **kwargs):
         raise AssertionError("a solver ran although the input was refused first")
 
     for target in targets:
         module, _, name = target.partition(":")
-        monkeypatch.setattr(importlib.import_module(module), name or "solve_point", fail)
+        function = getattr(importlib.import_module(module), name or "solve_point")
+        for loaded_name, loaded in list(sys.modules.items()):
+            if loaded_name.startswith("afms_cli") and loaded is not None:
+                for attribute, value in list(vars(loaded).items()):
+                    if value is function:
+                        monkeypatch.setattr(loaded, attribute, fail)
 
 
 # --------------------------------------------------------------- the README's table: case-file refusals
@@ -238,7 +256,7 @@ def test_a_key_written_twice_is_refused_with_its_line(tmp_path, app):
 
 def test_a_regular_file_as_runs_is_refused_before_any_work(tmp_path, app, monkeypatch):
     """Item 2.2: found before the solve (which never runs), exit 2."""
-    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.integrate:integrate")
     blocker = tmp_path / "runs-file"
     blocker.write_text("not a folder")
     for runs in (blocker, blocker / "below"):
@@ -276,7 +294,7 @@ def test_a_read_only_filesystem_is_refused_before_any_work(tmp_path, app, monkey
         candidate.rmdir()
     if target is None:
         pytest.skip("no read-only filesystem here")
-    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.integrate:integrate")
     result = invoke(app, "bar2d", write(tmp_path, BAR), "--runs", target)
     assert result.exit_code == 2 and "cannot write runs there" in result.stderr, result.output
 
@@ -419,7 +437,7 @@ def test_plausibility_ranges_cover_every_quantity_kind_of_the_cases():
 
 def test_a_steering_schedule_that_drives_nothing_is_refused(tmp_path, app, monkeypatch):
     """Item 2.6: acoustic_force 0 uN throughout, and nothing else."""
-    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.integrate:integrate")
     swimmer = copy.deepcopy(BAR)
     spec = {"swimmer": swimmer, "periods": 3,
             "schedule": [{"actuator": "acoustic_force", "periods": [0, 3], "value": "0 uN"},
@@ -471,7 +489,7 @@ def test_an_unreachable_dask_scheduler_is_bad_input(tmp_path, app):
 
 def test_a_beta_regression_of_cases_given_by_their_bending_stiffness_is_refused(tmp_path, app, monkeypatch):
     """beta = mu f / E has no E when a case gives E I (flagellum.bending_stiffness): refused before any solve."""
-    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.integrate:integrate")
     base = copy.deepcopy(BAR)
     base["material"] = {"viscosity": "10 Pa*s"}
     base["flagellum"]["bending_stiffness"] = "5.76e-14 N*m^2"
@@ -514,7 +532,7 @@ NAVIGATION = {"waypoints": [["-300 um", "0 um"]], "acoustic_force": "4 uN", "arr
      "act on a magnet: give magnet"),
 ], ids=["magnetic without a magnet", "a commanded angle scheduled", "a field without a magnet"])
 def test_bad_navigation_is_refused(tmp_path, app, monkeypatch, spec, message):
-    never_solve(monkeypatch, "afms_cli.models.bar2d.solve:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.integrate:integrate")
     spec = {"swimmer": copy.deepcopy(BAR), "periods": 3, **spec}
     refused(invoke(app, "steer", write(tmp_path, spec), "--runs", tmp_path / "runs"), message, tmp_path / "runs")
 
@@ -571,7 +589,7 @@ def test_solver_steps_are_shown_only_with_verbose(tmp_path, app):
 
 def test_a_tethered_fit_base_is_refused(tmp_path, app, monkeypatch):
     """A held root does not swim: fitk fits K to free-swimming velocities (it failed after 8 solves before)."""
-    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.solve:integrate")
+    never_solve(monkeypatch, "afms_cli.models.bar2d.solve", "afms_cli.models.bar2d.integrate:integrate")
     base = copy.deepcopy(BAR)
     base["actuation"] = {"frequency": "1000 Hz", "head_motion": {"y0a": "20 um", "tethered": True}}
     (tmp_path / "fsi.csv").write_text("case,mu_Pa_s,V_ave_um_s\na,0.1,380\n")
