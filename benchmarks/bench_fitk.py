@@ -22,7 +22,8 @@ from _machine import machine  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from afms_cli.workflows.fitk.run import fit_row, load_fit  # noqa: E402
+from afms_cli.workflows.fitk.load import load_fit  # noqa: E402
+from afms_cli.workflows.fitk.rows import fit_row  # noqa: E402
 
 REPEATS = 3
 CASES = (("configs/fsi/sec4-2.yaml", "uniform-headless"), ("configs/fsi/sec4-2.yaml", "sperm-like"),

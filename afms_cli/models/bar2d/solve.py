@@ -46,11 +46,6 @@ def case_label(case: Bar2DCase) -> str:
             f"mu={case.fluid.viscosity:g} Pa s, f={case.actuation.frequency:g} Hz, drag {drag}")
 
 
-#: The former name of case_label, kept only while afms_cli/workflows/fitk/run.py imports it (issue #15):
-#: not the registry's `describe` (models/bar2d/describe.py, the printed lines).
-describe = case_label
-
-
 def solve_point(case: Bar2DCase, progress: Callable[[str], None] = lambda message: None) -> PointResult:
     """Solve one validated bar2d case.
 

@@ -1,7 +1,7 @@
 """Reading DMA sweeps and swimmer experiments for `afms compare-exp` (Sec 3.9, Chapter 5).
 
-Two CSV forms, documented in the README (same conventions as afms_cli.workflows.fitk.fsi: the unit is the suffix of
-the column name, `#` lines are comments, data rows count from 1):
+Two CSV forms, documented in the README (the conventions of afms_cli.inputs.csv_tables, as for fitk's FSI
+tables: the unit is the suffix of the column name, `#` lines are comments, data rows count from 1):
 
 - a **DMA table**, one row per measurement of a frequency sweep: `T_C, f_Hz, E_storage_Pa, tan_delta`
   (any frequency or pressure suffix: `f_kHz`, `E_storage_MPa`; `E_loss_Pa` instead of `tan_delta` gives
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from afms_cli.workflows.fitk.fsi import checked_column_unit, csv_problem, read_number, read_rows, si_factor, unit_of_column
+from afms_cli.inputs.csv_tables import checked_column_unit, csv_problem, read_number, read_rows, si_factor, unit_of_column
 
 #: DMA columns: symbol -> (dimension, meaning).
 DMA_COLUMNS = {

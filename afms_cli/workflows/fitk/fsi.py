@@ -8,72 +8,37 @@ Two forms, documented in the README:
 - a **time series** of the head (or the driven end of a headless flagellum): `t_s, x_um, y_um`, from
   t = 0, times increasing.
 
-A column's unit is the longest suffix of its name (after an underscore) found in UNIT_SUFFIXES; a
-column without one is a plain number, or a name (e.g. `head`: none or cylinder) that the case checks. Every problem is one line naming the file, the row (data rows
-count from 1) and the column, raised as a CaseError.
+Owns these two forms (FsiRow, FsiTable, read_fsi_table; Trajectory, read_trajectory) and the K-points
+table of a regression (read_k_points). The CSV conventions they share with compare-exp's tables (a
+column's unit is the longest suffix of its name found in UNIT_SUFFIXES, `#` comment lines, data rows
+counted from 1, every problem one CaseError line naming the file, the row and the column) are those
+of afms_cli.inputs.csv_tables. A column without a unit is a plain number, or a name (e.g. `head`: none or
+cylinder) that the case checks.
 """
 
 from __future__ import annotations
 
-import csv
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from afms_cli.errors import CaseError
+from afms_cli.inputs.csv_tables import (
+    checked_column_unit,
+    csv_problem,
+    is_numeric,
+    read_number,
+    read_rows,
+    si_factor,
+    unit_of_column,
+)
 
-#: Unit suffixes of column names and the pint units they stand for.
-UNIT_SUFFIXES = {
-    "nm": "nm", "um": "um", "mm": "mm", "m": "m",
-    "s": "s", "ms": "ms", "us": "us",
-    "Hz": "Hz", "kHz": "kHz", "MHz": "MHz",
-    "Pa": "Pa", "kPa": "kPa", "MPa": "MPa", "GPa": "GPa",
-    "Pa_s": "Pa*s", "mPa_s": "mPa*s",
-    "kPa_s": "kPa*s", "nm_s": "nm/s", "um_s": "um/s", "mm_s": "mm/s", "m_s": "m/s",
-    "N": "N", "mN": "mN", "uN": "uN", "nN": "nN",
-    "N_m": "N*m", "uN_m": "uN*m", "nN_m": "nN*m",
-    "kg_m3": "kg/m^3", "deg": "deg", "rad": "rad",
-    "V": "V", "mV": "mV", "kV": "kV", "C": "degC",
-}
 #: Columns of a table that are not case parameters (the velocity in any speed suffix: V_ave_mm_s).
 LABEL_COLUMN, VELOCITY_COLUMN, TRAJECTORY_COLUMN = "case", "V_ave_um_s", "trajectory"
+#: The symbol of the velocity column, whatever its speed suffix.
 VELOCITY_SYMBOL = "V_ave"
-DIMENSION_NAMES = {"[time]": "time", "[length]": "length", "[length] / [time]": "speed",
-                   "[temperature]": "temperature", "1 / [time]": "frequency", "[mass] / [length] / [time] ** 2": "pressure",
-                   "[mass] * [length] ** 2 / [time] ** 3 / [current]": "voltage"}
-EXAMPLE_SUFFIX = {"[time]": "s", "[length]": "um", "[length] / [time]": "um_s", "[temperature]": "C", "1 / [time]": "Hz",
-                  "[mass] / [length] / [time] ** 2": "Pa", "[mass] * [length] ** 2 / [time] ** 3 / [current]": "V"}
 #: The columns of a time series (symbol and the dimension its unit must have).
 SERIES_COLUMNS = (("t", "[time]"), ("x", "[length]"), ("y", "[length]"))
-
-
-def column_unit(name: str) -> tuple[str, str | None]:
-    """(symbol, pint unit or None) of a column name: 'mu_Pa_s' -> ('mu', 'Pa*s'), 'lambda' -> ('lambda', None).
-
-    Raises
-    ------
-    ValueError
-        When the part before the matched suffix ends in a unit too ('mu_kPa_s' is not 'mu_kPa' in s):
-        a compound unit afms does not know, which must not be read as a shorter one.
-    """
-    parts = name.split("_")
-    for cut in range(1, len(parts)):  # the longest suffix first
-        suffix = "_".join(parts[cut:])
-        if suffix in UNIT_SUFFIXES:
-            if parts[cut - 1] in UNIT_SUFFIXES:
-                raise ValueError(f"cannot read the unit '{'_'.join(parts[cut - 1:])}' (known suffixes: "
-                                 f"{', '.join(UNIT_SUFFIXES)})")
-            return "_".join(parts[:cut]), UNIT_SUFFIXES[suffix]
-    return name, None
-
-
-def checked_column_unit(path: Path, column: str) -> tuple[str, str | None]:
-    try:
-        return column_unit(column)
-    except ValueError as error:
-        raise csv_problem(path, None, column, str(error)) from None
 
 
 @dataclass(frozen=True)
@@ -108,83 +73,7 @@ class FsiTable:
     columns: dict = field(default_factory=dict)
 
 
-def csv_problem(path: Path, row: int | None, column: str | None, message: str) -> CaseError:
-    where = ", ".join(part for part in (f"row {row}" if row is not None else "",
-                                        f"column {column}" if column else "") if part)
-    return CaseError(f"{where}: {message}" if where else message, source=str(path))
-
-
-def read_rows(path: Path) -> tuple[list[str], list[list[str]]]:
-    if path.exists() and not path.is_file():
-        raise csv_problem(path, None, None, "is not a file")
-    try:
-        with open(path, newline="", encoding="utf-8-sig") as handle:  # a byte-order mark is dropped
-            lines = [line for line in handle if line.strip() and not line.lstrip().startswith("#")]
-    except OSError as error:
-        raise csv_problem(path, None, None, f"cannot read the file ({error.strerror})") from None
-    except UnicodeDecodeError as error:
-        raise csv_problem(path, None, None, f"is not UTF-8 text (byte {error.start}): save the CSV as UTF-8") from None
-    rows = list(csv.reader(lines, skipinitialspace=True))
-    if not rows:
-        raise csv_problem(path, None, None, "the file is empty (it needs a header line)")
-    header = [name.strip() for name in rows[0]]
-    if len(header) == 1 and (";" in header[0] or "\t" in header[0]):
-        raise csv_problem(path, None, None, "the header has one column: cells must be separated by commas")
-    for index, name in enumerate(header, start=1):
-        if not name:
-            raise csv_problem(path, None, None, f"header cell {index} is empty (a trailing comma?)")
-    duplicates = sorted({name for name in header if header.count(name) > 1})
-    if duplicates:
-        raise csv_problem(path, None, duplicates[0], "appears twice in the header")
-    body = []
-    for number, cells in enumerate(rows[1:], start=1):
-        if len(cells) != len(header):
-            raise csv_problem(path, number, None, f"has {len(cells)} cells, the header {len(header)}")
-        body.append([cell.strip() for cell in cells])
-    if not body:
-        raise csv_problem(path, None, None, "has a header but no rows")
-    return header, body
-
-
-def read_number(path: Path, row: int, column: str, text: str) -> float:
-    try:
-        if "_" in text:
-            raise ValueError
-        value = float(text)
-    except ValueError:
-        raise csv_problem(path, row, column, f"{text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise csv_problem(path, row, column, f"{text!r}: NaN or infinite values cannot be fitted")
-    return value
-
-
-def is_numeric(text: str) -> bool:
-    try:
-        if "_" in text:
-            return False
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def unit_of_column(path: Path, column: str, dimension: str | None) -> str | None:
-    """The column's unit, checked against a dimension when one is needed."""
-    from afms_cli.units import unit_registry
-
-    symbol, unit = checked_column_unit(path, column)
-    if dimension is None:
-        return unit
-    if unit is None:
-        raise csv_problem(path, None, column, f"no unit in the column name (write e.g. {symbol}_{EXAMPLE_SUFFIX[dimension]}; "
-                       f"known suffixes: {', '.join(UNIT_SUFFIXES)})")
-    registry = unit_registry()
-    if str(registry.Quantity(1.0, unit).dimensionality) != dimension:
-        raise csv_problem(path, None, column, f"its unit {unit} is not a {DIMENSION_NAMES[dimension]}")
-    return unit
-
-
-def read_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> FsiTable:
+def read_fsi_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> FsiTable:
     """Read and check an FSI table.
 
     Parameters
@@ -194,6 +83,11 @@ def read_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> F
         CSV column -> bar2d case path (e.g. {'L_um': 'flagellum.length'}).
     ignore : list of str
         Columns kept in the file for reference only.
+
+    Returns
+    -------
+    FsiTable
+        Its rows in file order, each with its parameters as case text and its velocity (m/s) or series file.
 
     Raises
     ------
@@ -264,13 +158,6 @@ def read_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> F
     return FsiTable(path, rows, dict(columns))
 
 
-def si_factor(column: str) -> float:
-    from afms_cli.units import unit_registry
-
-    _, unit = column_unit(column)
-    return float(unit_registry().Quantity(1.0, unit).to_base_units().magnitude)
-
-
 @dataclass(frozen=True)
 class Trajectory:
     """A head time series in SI: t (s), r (m, shape (n, 2))."""
@@ -282,6 +169,16 @@ class Trajectory:
 
 def read_trajectory(path: Path) -> Trajectory:
     """Read and check a time series `t_s, x_um, y_um` (other time and length units allowed).
+
+    Parameters
+    ----------
+    path : Path
+        The series file.
+
+    Returns
+    -------
+    Trajectory
+        t (s) and the head position r (m), in SI.
 
     Raises
     ------
@@ -323,11 +220,21 @@ def read_trajectory(path: Path) -> Trajectory:
 def read_k_points(path: Path) -> tuple[list[str], dict[str, np.ndarray], list[str]]:
     """A table of K values for a regression: columns `set` (optional), a regressor column and `K`.
 
+    Parameters
+    ----------
+    path : Path
+        The K-points CSV file.
+
     Returns
     -------
     header : list of str
     columns : dict of column -> ndarray (numeric columns)
     sets : list of str, one per row ('' without a set column)
+
+    Raises
+    ------
+    CaseError
+        No K column, or a cell of a numeric column that is not a finite number.
     """
     header, body = read_rows(path)
     if "K" not in header:

@@ -8,6 +8,9 @@
 * k_per_bar.png (Fig 4-12, mode per_bar): the direct-K method's K of each bar beside the effective K.
 * trajectory_comparison.png (Figs 4-14 to 4-19): for each case with a time series, the FSI and CRFT head
   paths, and the position error |r_CRFT - r_FSI| / L against the period.
+
+Every figure is a matplotlib Figure made by afms_cli.plotting.figure (no pyplot) and written by
+afms_cli.plotting.save.
 """
 
 from __future__ import annotations
@@ -94,10 +97,8 @@ def _regression(folder: Path, result: dict) -> str:
     entries = result.get("regression", [])[:MAX_PANELS]
     columns = min(3, len(entries))
     rows = math.ceil(len(entries) / columns)
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(4.0 * columns, 3.2 * rows), layout="constrained")
-    axes = np.atleast_1d(fig.subplots(rows, columns)).ravel()
+    fig, axes = figure(4.0 * columns, 3.2 * rows, nrows=rows, ncols=columns)
+    axes = np.atleast_1d(axes).ravel()
     for ax, entry in zip(axes, entries):
         mine = points[points["name"] == entry["name"]]
         ax.plot(mine["x"], mine["K"], "o", ms=4, label="K values")
@@ -128,12 +129,10 @@ def _per_bar(folder: Path) -> str:
 
 
 def _trajectories(folder: Path) -> str:
-    from matplotlib.figure import Figure
-
     table = read_table(folder / "trajectories.parquet")
     cases = list(dict.fromkeys(table["case"]))[:MAX_PANELS]
-    fig = Figure(figsize=(10.0, 3.4 * len(cases)), layout="constrained")
-    axes = np.atleast_2d(fig.subplots(len(cases), 2))
+    fig, axes = figure(10.0, 3.4 * len(cases), nrows=len(cases), ncols=2)
+    axes = np.atleast_2d(axes)
     for (path_ax, error_ax), case in zip(axes, cases):
         mine = table[table["case"] == case]
         path_ax.plot(mine["x_fsi_um"], mine["y_fsi_um"], "-", color="C3", lw=1, label="FSI")

@@ -33,7 +33,7 @@ COLUMNS = {"L_um": "flagellum.length", "f_Hz": "actuation.frequency", "Fa_uN": "
 
 
 def test_column_units():
-    from afms_cli.workflows.fitk.fsi import column_unit
+    from afms_cli.inputs.csv_tables import column_unit
 
     assert column_unit("V_ave_um_s") == ("V_ave", "um/s")
     assert column_unit("mu_Pa_s") == ("mu", "Pa*s")
@@ -300,7 +300,7 @@ def test_a_formula_outside_its_range_warns(tmp_path):
 
 
 def test_an_interrupted_fit_resumes_from_the_rows_it_finished(tmp_path, monkeypatch):
-    from afms_cli.workflows.fitk import run as runner
+    from afms_cli.workflows.fitk import rows as runner
 
     rows = []
     for label, amplitude in (("first", "2.0"), ("second", "3.0")):
