@@ -45,7 +45,7 @@ def test_every_case_file_validates(command, path):
         assert loaded.rows or loaded.spec.regression
         return
     if command == "sweep":
-        from afms_cli.workflows.sweep.case import load_sweep
+        from afms_cli.workflows.sweep.load import load_sweep
 
         sweep = load_sweep(REPO / path, lambda name: COMMANDS[name].resolve("case_model"),
                            lambda name: COMMANDS[name].ignored_sections)
