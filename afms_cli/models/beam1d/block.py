@@ -53,7 +53,7 @@ class BlockPlan:
     quadrature: int
     report: dict
 
-    def describe(self) -> dict:
+    def route_report(self) -> dict:
         """The route, modes, quadrature and convergence report, for the sweep's summary."""
         return {"route": f"block ({self.method}, uniform closed form)", "modes": self.modes,
                 "quadrature_points": self.quadrature, **self.report}

@@ -59,5 +59,5 @@ def block_plan(entry, sweep, progress):
         return None
     if plan is not None:
         progress("block route: " + ", ".join(f"{k} = {v:.3g}" if isinstance(v, float) else f"{k} = {v}"
-                                             for k, v in plan.describe().items()))
+                                             for k, v in plan.route_report().items()))
     return plan

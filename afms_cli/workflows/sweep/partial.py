@@ -81,7 +81,7 @@ def compute_points(sweep, partial: Path, metadata: dict, executor: ParallelExecu
     finally:
         bar.close()
     table = chunks.concat_chunks([pq.read_table(partial / chunk_name(index)) for index, _, _ in cuts])
-    route = plan.describe() if plan is not None else {"route": f"{sweep.command} solve_point, one case at a time"}
+    route = plan.route_report() if plan is not None else {"route": f"{sweep.command} solve_point, one case at a time"}
     return chunks.SweepPoints(table, n - cached, cached, route, chunks.warning_messages(partial))
 
 
