@@ -67,6 +67,7 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
 
 
 def atomic_write_text(path: Path, text: str) -> None:
+    """`atomic_write_bytes` of `text` as UTF-8."""
     atomic_write_bytes(path, text.encode())
 
 

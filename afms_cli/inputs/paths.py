@@ -18,6 +18,8 @@ EXPANSION_KEYS = ("scan", "series")
 
 
 def set_path(mapping: dict, path: str, value: Any) -> None:
+    """Set the dotted field `path` ('flagellum.length') in a raw mapping to `value`, creating sections on the way;
+    CaseError when a key on the way is not a section."""
     keys = path.split(".")
     node = mapping
     for key in keys[:-1]:
@@ -31,6 +33,7 @@ def set_path(mapping: dict, path: str, value: Any) -> None:
 
 
 def get_path(model: BaseModel, path: str) -> Any:
+    """The value at a dotted field path of a validated model (None when a section on the way is absent)."""
     node: Any = model
     for key in path.split("."):
         node = getattr(node, key, None)

@@ -133,6 +133,19 @@ OtherModels = Callable[[], Mapping[str, type[BaseModel]]]
 
 
 def validate(raw: dict, model_cls: type[BaseModel], where: str, others: OtherModels | None = None) -> BaseModel:
+    """`raw` validated as `model_cls`; CaseError with one line per problem.
+
+    Parameters
+    ----------
+    raw : dict
+    model_cls : pydantic model class
+    where : str
+        '' for a case file of its own (another command's case is then named in one line, with `others`);
+        else the part of a file it stands for (a sweep point, 'base'), which prefixes every line and lets a
+        point pass through zero force (POINT_CONTEXT).
+    others : callable, optional
+        The registry's case models, to recognise another command's case.
+    """
     try:
         return model_cls.model_validate(raw, context=POINT_CONTEXT if where else None)
     except ValidationError as error:

@@ -25,6 +25,20 @@ ARROWS = 16
 
 
 def plot_run(folder: Path, summary: dict) -> list[str]:
+    """Draw a steer run's plots from its tables (heading.png, path.png, and swimmer.gif with an animation).
+
+    Parameters
+    ----------
+    folder : Path
+        The run folder (its trajectory, periods and frames tables are read).
+    summary : dict
+        Its summary.json (the result says whether an animation was asked for).
+
+    Returns
+    -------
+    list of str
+        The file names drawn.
+    """
     folder = Path(folder)
     drawn = [_heading(folder), _path(folder, summary)]
     if (folder / "frames.parquet").is_file() and summary["result"].get("animation"):
