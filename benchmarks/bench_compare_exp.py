@@ -1,7 +1,7 @@
 """Benchmark: afms compare-exp's parts (issue #7) -- the WLF master-curve fit, and model predictions.
 
 Times, median of REPEATS: the WLF fit of the synthetic Phrozen DMA table (130 points, 10 temperatures) at
-degrees 4 and 7 with the evaluations it takes; one beam1d and one bar2d prediction (solvers.compare_exp.predict,
+degrees 4 and 7 with the evaluations it takes; one beam1d and one bar2d prediction (workflows.compare_exp.predict,
 the Table 5-1 swimmers at 26 um, bar2d with its head force solved for the amplitude); and whole cold runs
 (no run store hit) of configs/fig3-30.yaml (10 predictions + 62 curve points, beam1d: always in-process) and
 configs/chapter5-L1.yaml (5 bar2d predictions with their head forces solved) at 1 and 2 workers.
@@ -23,9 +23,9 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from afms_cli import api  # noqa: E402
-from afms_cli.workflows.compare_exp.run import load_compare  # noqa: E402
+from afms_cli.workflows.compare_exp.load import load_compare  # noqa: E402
 from afms_cli.workflows.compare_exp.experiments import read_dma  # noqa: E402
-from afms_cli.workflows.compare_exp.calibration import predict  # noqa: E402
+from afms_cli.workflows.compare_exp.predict import predict  # noqa: E402
 from afms_cli.workflows.compare_exp.wlf import fit_master_curves  # noqa: E402
 
 REPEATS = 3

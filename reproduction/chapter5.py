@@ -42,7 +42,7 @@ def _bar2d_velocity(viscosity_Pa_s: float, amplitude_um: float, K: float) -> flo
 
     from afms_cli.models.bar2d.case import Bar2DCase
     from afms_cli.inputs.expand import load_case
-    from afms_cli.workflows.compare_exp.calibration import predict
+    from afms_cli.workflows.compare_exp.predict import predict
 
     raw = yaml.safe_load((CONFIGS / "swimmers" / "kaynak-bar2d.yaml").read_text())
     raw = copy.deepcopy(raw)

@@ -1,12 +1,12 @@
-"""Experiments against the models: calibration, predictions, deviations, Reynolds numbers (Sec 3.9, 5.5).
+"""The pure regressions and figures of a comparison with experiments: calibration, deviations, Reynolds numbers
+(Sec 3.9, 5.5). Nothing here reads a file or solves a model (workflows.compare_exp.predict does).
 
-Nothing here is scaled: the models are beam1d and bar2d, each dimensionless inside its own solver
-(afms_cli.models.beam1d.solve, afms_cli.models.bar2d.solve); this module hands them SI cases and compares SI
-velocities. The head amplitude of a row without one comes from a straight line through measured
-(voltage, amplitude) points (Fig 5-13); the deviation of a model is V_model / V_measured - 1; the
-swimming Reynolds number is rho V L / mu with the measured speed (the model's without one) and the
-flagellum length L, as beam1d and bar2d compute theirs (Sec 5.5), and the head's oscillation Reynolds
-number is rho (2 pi f y0a) (2 R_H) / mu (physics.drag.reynolds_number).
+Owns Calibration and fit_calibration (the head amplitude of a row without one comes from a straight line
+through measured (voltage, amplitude) points, Fig 5-13), relative_deviation (a model's deviation is
+V_model / V_measured - 1), deviation_statistics, and swimmer_reynolds: the swimming Reynolds number is
+rho V L / mu with the measured speed (the model's without one) and the flagellum length L, as beam1d and
+bar2d compute theirs (Sec 5.5), and the head's oscillation Reynolds number is rho (2 pi f y0a) (2 R_H) / mu
+(physics.drag.reynolds_number). All in SI.
 """
 
 from __future__ import annotations
@@ -16,11 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from afms_cli.errors import SolverError
 from afms_cli.physics.drag import reynolds_number
-
-#: The summary key of each model's velocity (um/s).
-VELOCITY_KEY = {"beam1d": "v_um_s", "bar2d": "V_ave_um_s"}
 
 
 @dataclass(frozen=True)
@@ -130,65 +126,3 @@ def swimmer_reynolds(case, speed: float, amplitude: float, frequency: float) -> 
     size = 2.0 * radius if radius > 0 else (getattr(case.flagellum, "width", None) or case.flagellum.root_diameter)
     oscillation = float(reynolds_number(fluid.density, 2.0 * math.pi * frequency * amplitude, size, fluid.viscosity))
     return swimming, oscillation
-
-
-def model_case_class(command: str):
-    """The case model of a model command."""
-    if command == "beam1d":
-        from afms_cli.models.beam1d.case import Beam1DCase
-
-        return Beam1DCase
-    from afms_cli.models.bar2d.case import Bar2DCase
-
-    return Bar2DCase
-
-
-def predict(command: str, case_json: dict, measured_speed: float | None = None) -> dict:
-    """Solve one model case (validated here; run in a worker) -> velocity, amplitude, material, warnings.
-
-    Parameters
-    ----------
-    command : {'beam1d', 'bar2d'}
-    case_json : dict
-        The normalised case.
-    measured_speed : float, optional, m/s
-        The measured velocity the swimming Reynolds number takes (else the model's).
-
-    Returns
-    -------
-    dict
-        V_um_s, y0a_um (the model's head amplitude), E_Pa and loss_factor (its material at the run's
-        frequency), Re_swimming and Re_oscillation (`swimmer_reynolds`), warnings [(bound, message)].
-
-    Raises
-    ------
-    SolverError
-        Naming the command and the solver's message.
-    """
-    from afms_cli.inputs.validation import validate
-
-    case = validate(case_json, model_case_class(command), "")
-    if command == "beam1d":
-        from afms_cli.models.beam1d.solve import solve_point
-    else:
-        from afms_cli.models.bar2d.solve import solve_point
-    result = solve_point(case)
-    summary = result.summary
-    velocity = summary[VELOCITY_KEY[command]]
-    y0a_um = summary["y0a_um"] if command == "bar2d" else summary["y0a_m"] * 1e6
-    if not (math.isfinite(velocity) and math.isfinite(y0a_um)):
-        raise SolverError(f"afms {command} gave a non-finite velocity")
-    material = case.material
-    gamma = material.loss_factor if command == "beam1d" else None
-    modulus = material.youngs_modulus
-    if command == "bar2d" and modulus is None:  # given as E I: the E the joints use (E I_1 = B at the root)
-        from afms_cli.models.bar2d.model import bar_sections, bending_modulus
-
-        modulus = bending_modulus(case, bar_sections(case)[1])
-    if gamma is None:  # a viscosity: gamma = 2 pi f eta / E at the run's frequency (Eq 5.1)
-        gamma = material.viscosity * 2.0 * math.pi * case.actuation.frequency / modulus
-    warnings = [(w.bound, w.message) for w in result.warnings]  # including a master curve's extrapolation
-    speed = measured_speed if measured_speed is not None else velocity * 1e-6
-    swimming, oscillation = swimmer_reynolds(case, speed, y0a_um * 1e-6, case.actuation.frequency)
-    return {"V_um_s": float(velocity), "y0a_um": float(y0a_um), "E_Pa": modulus,
-            "loss_factor": gamma, "Re_swimming": swimming, "Re_oscillation": oscillation, "warnings": warnings}

@@ -10,8 +10,8 @@
   bands (Sec 5.5).
 * calibration.png (Fig 5-13): head amplitude against voltage, the points and the fitted lines.
 
-The figures are matplotlib Figures made by plots.common.figure (no pyplot: nothing stays open in its
-figure registry, and savefig renders through the Agg canvas).
+The figures are matplotlib Figures made by afms_cli.plotting.figure and written by afms_cli.plotting.save
+(no pyplot: nothing stays open in its figure registry, and savefig renders through the Agg canvas).
 """
 
 from __future__ import annotations

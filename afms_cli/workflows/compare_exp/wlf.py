@@ -1,5 +1,14 @@
 """Master curves of a viscoelastic resin from DMA frequency sweeps: the WLF fit of Sec 5.2 and 5.4.
 
+Owns fit_master_curves (-> MasterCurveFit) and iet_factor, with the fit's tolerances and limits.
+Why one module of ~590 lines (over the ~500 of issue #15): it is one fit. Its three stages share the
+private _Data (the DMA points in fitting variables), _Model (the weighted residuals and Jacobian of the
+polynomial master curves under a shift model, in its fixed standardisation) and _solve (least squares with
+the per-quantity weights iterated), and each stage starts from the one before; split apart, these would
+become public without a meaning of their own, and the stages could no longer be read in the order they
+run. Reading the DMA table belongs to workflows.compare_exp.experiments; turning the fit into a run's
+result, tables and master.yaml to workflows.compare_exp.materials.
+
 What is fitted. Each DMA point i is a storage modulus E_i and loss factor tan delta_i measured at
 temperature T_i and frequency f_i. Time-temperature superposition (Eq 5.2) puts it on the master curves
 at the reduced frequency x_i = log10 f_i + lg a_T(T_i; C1, C2), lg a_T from the WLF equation (Eq 5.3) at
@@ -548,9 +557,9 @@ def iet_factor(fit_or_curve, modulus_Pa: float, frequency_Hz: float) -> tuple[fl
     modulus_Pa : float, Pa
         The IET modulus, > 0.
     frequency_Hz : float, Hz
-        Anchor frequency, inside the curve's reduced-frequency range. afms's default (chosen by the
-        runner, afms_cli.workflows.compare_exp.run) reads the thesis's "equivalent to the lowest frequency" as the DMA
-        sweep's lowest frequency at T0: the room-temperature measurement that IET is compared with.
+        Anchor frequency, inside the curve's reduced-frequency range. afms's default (chosen by
+        afms_cli.workflows.compare_exp.materials) reads the thesis's "equivalent to the lowest frequency" as
+        the DMA sweep's lowest frequency at T0: the room-temperature measurement that IET is compared with.
 
     Returns
     -------

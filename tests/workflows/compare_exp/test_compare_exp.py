@@ -153,7 +153,7 @@ def test_model_curves_cover_the_range(tmp_path):
 
 
 def test_a_failing_model_names_the_row_and_writes_nothing(tmp_path, monkeypatch):
-    import afms_cli.workflows.compare_exp.run as compare_exp
+    import afms_cli.workflows.compare_exp.compare as compare_exp
 
     def fail(task, command):
         raise RuntimeError("LSODA gave up")
@@ -286,7 +286,7 @@ def test_bad_compare_files_are_one_line_exit_2(tmp_path, app, spec, message):
 
 
 def test_shipped_compare_files_load():
-    from afms_cli.workflows.compare_exp.run import load_compare
+    from afms_cli.workflows.compare_exp.load import load_compare
 
     for name in ("fig3-30", "chapter5-L1", "materials/phrozen", "materials/peg"):
         loaded = load_compare(CONFIGS / f"{name}.yaml")
@@ -294,7 +294,7 @@ def test_shipped_compare_files_load():
 
 
 def test_load_names_the_file_for_a_bad_model_case(tmp_path):
-    from afms_cli.workflows.compare_exp.run import load_compare
+    from afms_cli.workflows.compare_exp.load import load_compare
 
     case = copy.deepcopy(SEC39_SWIMMER)
     case["flagellum"]["length"] = "-1 um"
@@ -336,7 +336,7 @@ def test_measured_values_come_back_as_written(tmp_path):
 
 
 def test_an_interrupted_comparison_resumes_without_solving_again(tmp_path, monkeypatch):
-    import afms_cli.workflows.compare_exp.run as compare_exp
+    import afms_cli.workflows.compare_exp.compare as compare_exp
 
     real, calls = compare_exp._solve_task, []
 
