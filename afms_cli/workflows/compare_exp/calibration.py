@@ -91,15 +91,38 @@ def fit_calibration(voltage, amplitude, through_origin: bool = False) -> Calibra
 
 
 def relative_deviation(model: float, measured: float | None) -> float | None:
-    """V_model / V_measured - 1, or None without a measurement."""
+    """V_model / V_measured - 1, or None without a measurement.
+
+    Parameters
+    ----------
+    model : float
+        The model's velocity.
+    measured : float or None
+        The measured velocity, in the same unit.
+
+    Returns
+    -------
+    float or None
+    """
     if measured is None:
         return None
     return model / measured - 1.0
 
 
 def deviation_statistics(deviations) -> dict:
-    """{'max_rel_deviation': max |d|, 'median_rel_deviation': median |d|, 'rows': n} over the given deviations
-    (None entries skipped; None values without any)."""
+    """The largest and median |deviation| over the given deviations.
+
+    Parameters
+    ----------
+    deviations : iterable of float or None
+        None entries (rows without a measurement) are skipped.
+
+    Returns
+    -------
+    dict
+        {'max_rel_deviation': max |d|, 'median_rel_deviation': median |d|, 'rows': n}; None values (and
+        rows 0) without any deviation.
+    """
     values = np.abs([d for d in deviations if d is not None])
     if values.size == 0:
         return {"max_rel_deviation": None, "median_rel_deviation": None, "rows": 0}
@@ -118,6 +141,11 @@ def swimmer_reynolds(case, speed: float, amplitude: float, frequency: float) -> 
     amplitude : float, m
         Head amplitude y0a.
     frequency : float, Hz
+
+    Returns
+    -------
+    swimming, oscillation : float
+        The swimming and head oscillation Reynolds numbers.
     """
     fluid, length = case.fluid, case.flagellum.length
     radius = getattr(case.head, "radius", None) or 0.0

@@ -11,7 +11,8 @@ tables: the unit is the suffix of the column name, `#` lines are comments, data 
   velocity), `V_fsi_um_s` (an FSI prediction for the row), `case` (a row label) and `note`. An empty cell
   is "not measured". A row needs a head amplitude or a voltage (with a calibration, Fig 5-13).
 
-Every problem is one line naming the file, the row and the column (a CaseError).
+Owns DmaData and read_dma, ExperimentRow and read_experiments. Every problem is one line naming the file,
+the row and the column (a CaseError).
 """
 
 from __future__ import annotations
@@ -46,7 +47,17 @@ POSITIVE = ("f", "Vpp", "y0a", "V_ave")
 
 @dataclass(frozen=True)
 class DmaData:
-    """A DMA table in SI: temperature (degC), frequency (Hz), storage modulus (Pa), tan delta; shape (n,) each."""
+    """A DMA table in SI.
+
+    Attributes
+    ----------
+    path : Path
+    temperature_C : ndarray, shape (n,), degC
+    frequency_Hz : ndarray, shape (n,), Hz
+    storage_modulus_Pa : ndarray, shape (n,), Pa
+    tan_delta : ndarray, shape (n,)
+        The loss factor (E''/E' when the table gives E_loss).
+    """
 
     path: Path
     temperature_C: np.ndarray
@@ -69,6 +80,15 @@ def _symbols(path: Path, header: list[str], known) -> dict[str, str]:
 
 def read_dma(path: Path) -> DmaData:
     """Read and check a DMA table (see the module docstring).
+
+    Parameters
+    ----------
+    path : Path
+        The DMA CSV file.
+
+    Returns
+    -------
+    DmaData
 
     Raises
     ------
@@ -128,7 +148,26 @@ def read_dma(path: Path) -> DmaData:
 
 @dataclass(frozen=True)
 class ExperimentRow:
-    """One measured swimmer state, SI units (None where not measured)."""
+    """One measured swimmer state, SI units (None where not measured).
+
+    Attributes
+    ----------
+    label : str
+        The row's `case` cell, else '<swimmer>-<row>'.
+    row : int
+        Data row number (from 1).
+    swimmer : str
+    frequency : float, Hz
+    voltage : float or None, V
+        Vpp, the drive voltage.
+    y0a, y0a_err : float or None, m
+        Head amplitude and its uncertainty.
+    V_ave, V_ave_err : float or None, m/s
+        Terminal velocity and its uncertainty.
+    V_fsi : float or None, m/s
+        An FSI prediction for the row.
+    note : str
+    """
 
     label: str
     row: int
@@ -148,8 +187,15 @@ def read_experiments(path: Path, needs_velocity: bool = False) -> list[Experimen
 
     Parameters
     ----------
+    path : Path
+        The experiment CSV file.
     needs_velocity : bool
         Require a measured V_ave in every row (a calibration table does not).
+
+    Returns
+    -------
+    list of ExperimentRow
+        In file order.
 
     Raises
     ------

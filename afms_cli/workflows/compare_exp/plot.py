@@ -30,7 +30,20 @@ DEVIATION_BANDS = (0.3, 0.5)
 
 
 def plot_run(folder: Path, summary: dict) -> list[str]:
-    """Draw every plot the run's tables support; returns the PNG file names written into `folder`."""
+    """Draw every plot the run's tables support (the registry's `plot`; also `afms plot`).
+
+    Parameters
+    ----------
+    folder : Path
+        The run folder (its tables are read; the PNGs are written into it).
+    summary : dict
+        The run's summary.json (its result names what the tables do not).
+
+    Returns
+    -------
+    list of str
+        The PNG file names written into `folder`.
+    """
     folder = Path(folder)
     drawn = []
     if (folder / "dma_points.parquet").is_file():

@@ -17,12 +17,33 @@ from afms_cli.workflows.compare_exp.calibration import swimmer_reynolds
 
 
 def model_entry(command: str) -> ModelCommand:
-    """The registry entry of the point model `command` (one of those compare-exp's schema allows: beam1d, bar2d)."""
+    """The registry entry of a point model.
+
+    Parameters
+    ----------
+    command : str
+        One of the point models compare-exp's schema allows ('beam1d', 'bar2d').
+
+    Returns
+    -------
+    engine.registry.ModelCommand
+    """
     return model_commands()[command]
 
 
 def case_model(command: str):
-    """The pydantic case model of the point model `command` (the registry's `case_model`)."""
+    """The pydantic case model of a point model (its registry entry's `case_model`).
+
+    Parameters
+    ----------
+    command : str
+        A point model ('beam1d', 'bar2d').
+
+    Returns
+    -------
+    type
+        The case model class (Beam1DCase, Bar2DCommandCase).
+    """
     return model_entry(command).resolve("case_model")
 
 

@@ -1,6 +1,9 @@
 """`afms fitk`: the CRFT factor K that makes the bar-joint model reproduce an FSI result (Sec 4.6-4.7).
 
-Each evaluation of V_CRFT(K) is one bar2d solve (solvers.bar2d, in its Appendix C units; with
+Owns VelocityOfK (V_CRFT(K) of one case, every solve kept as an Evaluation), fit_K and fit_shared
+(-> FitOutcome), direct_K and bar_alphas, regressor, and regress (-> RegressionResult).
+
+Each evaluation of V_CRFT(K) is one bar2d solve (afms_cli.models.bar2d, in its Appendix C units; with
 `target_y0a` the head force is re-solved for the amplitude at every K, warm-started from the last K's
 force). The K of one FSI case is the root of g(K) = V_CRFT(K) / V_FSI - 1: a bracket is found by stepping
 out from K_start towards decreasing |g| (doubling the step) unless one is given, then scipy's brentq
@@ -9,8 +12,8 @@ value (the case's last `velocity_periods`, or the fit file's `velocity_periods` 
 A shared K minimises sum g_i^2 over the rows (scipy's bounded minimize_scalar between the rows' own Ks).
 The direct-K method (Sec 4.6) gives each bar the K of a formula at its slenderness alpha_i = W_yi / L.
 Regressions of K on alpha, lambda or beta (Table 4-1) are scipy's curve_fit, with standard errors from
-its covariance and R^2. Everything here takes validated cases and arrays; files are the runner's
-(afms_cli.workflows.fitk.run).
+its covariance and R^2. Everything here takes validated cases and arrays; files are read by
+afms_cli.workflows.fitk.load, and a row's fit is run by afms_cli.workflows.fitk.rows.
 """
 
 from __future__ import annotations
@@ -46,14 +49,30 @@ def _quiet(message: str) -> None:
 
 @dataclass(frozen=True)
 class Evaluation:
-    """One bar2d solve at one K."""
+    """One bar2d solve at one K.
 
-    K: float  # NaN for a per-bar K (direct-K)
-    V: float  # m/s over the compared window
-    y0a: float  # m
-    F_a: float  # N
+    Attributes
+    ----------
+    K : float
+        NaN for a per-bar K (direct-K).
+    V : float, m/s
+        The head's average speed over the compared window.
+    y0a : float, m
+        The head amplitude.
+    F_a : float, N
+        The head force amplitude.
+    integrations : int
+        Time integrations the solve took (more than one when the force is solved for the amplitude).
+    stage : {'search', 'shared', 'scan', 'direct', 'rft'}
+        What the solve was for.
+    """
+
+    K: float
+    V: float
+    y0a: float
+    F_a: float
     integrations: int
-    stage: str  # 'search', 'shared', 'scan', 'direct', 'rft'
+    stage: str
 
 
 @dataclass
@@ -140,6 +159,7 @@ class VelocityOfK:
 
     @property
     def integrations(self) -> int:
+        """Time integrations of every solve so far."""
         return sum(e.integrations for e in self.evaluations)
 
     def head_path(self, K: float) -> tuple[np.ndarray, np.ndarray]:
@@ -154,7 +174,21 @@ class VelocityOfK:
 
 
 def window_speed(model: Model, run: Integration, window: tuple[float, float]) -> float:
-    """The head's average speed (m/s) between two times in periods (Sec 4.5's V_ave)."""
+    """The head's average speed (m/s) between two times in periods (Sec 4.5's V_ave).
+
+    Parameters
+    ----------
+    model : afms_cli.models.bar2d.model.Model
+        The case's model (its scales).
+    run : afms_cli.models.bar2d.integrate.Integration
+        An integration in the model's units.
+    window : (float, float)
+        First and last period of the average.
+
+    Returns
+    -------
+    float, m/s
+    """
     l, f = model.scales.length, model.scales.frequency
     speed, _ = k_formulas.window_velocity(run.t, run.q[:, 0] * l, run.q[:, 1] * l, *window)
     return speed * f
@@ -162,11 +196,27 @@ def window_speed(model: Model, run: Integration, window: tuple[float, float]) ->
 
 @dataclass(frozen=True)
 class FitOutcome:
-    """A fitted K and how it was found."""
+    """A fitted K and how it was found.
+
+    Attributes
+    ----------
+    K : float
+    V : float, m/s
+        The model's velocity at K (the first row's, for a shared K).
+    rel_error : float
+        V / V_FSI - 1 (the rms over the rows, for a shared K).
+    solves : int
+        bar2d solves the search took.
+    bracket : (float, float) or None
+        The last bracket of K.
+    converged : bool
+    message : str
+        How the search ended.
+    """
 
     K: float
-    V: float  # m/s
-    rel_error: float  # V / V_FSI - 1
+    V: float
+    rel_error: float
     solves: int
     bracket: tuple[float, float] | None
     converged: bool
@@ -305,7 +355,19 @@ def fit_shared(curves: list[VelocityOfK], targets: list[float], own: list[float]
 
 
 def direct_K(case: Bar2DCase, formula: KFormula) -> np.ndarray:
-    """Each bar's K from a formula at its own slenderness (Sec 4.6's direct-K method), shape (N,)."""
+    """Each bar's K from a formula at its own slenderness (Sec 4.6's direct-K method).
+
+    Parameters
+    ----------
+    case : Bar2DCase
+    formula : KFormula
+        A K(alpha) formula.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        K of each bar, from the head.
+    """
     raw = case.model_dump(mode="json", exclude_none=True)
     raw["drag"]["K"] = formula.model_dump(mode="json", exclude_none=True)
     model_case = Bar2DCase.model_validate(raw)  # re-validated: a formula of the other convention is refused
@@ -313,7 +375,16 @@ def direct_K(case: Bar2DCase, formula: KFormula) -> np.ndarray:
 
 
 def bar_alphas(case: Bar2DCase) -> np.ndarray:
-    """alpha_i = W_yi / L of each bar (Eq 4.39 widths), shape (N,)."""
+    """alpha_i = W_yi / L of each bar (Eq 4.39 widths).
+
+    Parameters
+    ----------
+    case : Bar2DCase
+
+    Returns
+    -------
+    ndarray, shape (N,)
+    """
     fl = case.flagellum
     return k_formulas.bar_slenderness(crft.bar_widths(fl.width, fl.taper, fl.taper_power, case.numerics.bars),
                                       fl.length)
@@ -322,7 +393,17 @@ def bar_alphas(case: Bar2DCase) -> np.ndarray:
 def regressor(case: Bar2DCase, x: str, scale: float) -> float | None:
     """alpha = W_y0 / L, lambda (taper) or beta = mu f / E of a case, divided by scale (Table 4-1).
 
-    None for beta when the case gives its bending stiffness E I instead of E (beta has no E then).
+    Parameters
+    ----------
+    case : Bar2DCase
+    x : {'alpha', 'lambda', 'beta'}
+    scale : float
+        The regression's unit of x (beta in units of 1e-6: 1e-6).
+
+    Returns
+    -------
+    float or None
+        None for beta when the case gives its bending stiffness E I instead of E (beta has no E then).
     """
     if x == "alpha":
         value = case.flagellum.width / case.flagellum.length
@@ -337,7 +418,19 @@ def regressor(case: Bar2DCase, x: str, scale: float) -> float | None:
 
 @dataclass(frozen=True)
 class RegressionResult:
-    """A fitted Table 4-1 formula."""
+    """A fitted Table 4-1 formula.
+
+    Attributes
+    ----------
+    coefficients : dict
+        Coefficient name -> value (schema.k_formula.FORM_COEFFICIENTS' names).
+    uncertainty : dict
+        Coefficient name -> standard error, or None (as many points as coefficients).
+    r_squared : float
+    points : int
+    x_range : (float, float)
+        The regressor values' range.
+    """
 
     coefficients: dict
     uncertainty: dict
@@ -355,6 +448,10 @@ def regress(form: str, x, K) -> RegressionResult:
     x, K : ndarray, shape (n,)
         n must be at least the number of coefficients; with exactly that many the formula interpolates
         and the uncertainties are None.
+
+    Returns
+    -------
+    RegressionResult
 
     Raises
     ------

@@ -66,7 +66,15 @@ class FsiRow:
 
 @dataclass(frozen=True)
 class FsiTable:
-    """A validated FSI table: its rows, and which column feeds which case path."""
+    """A validated FSI table: its rows, and which column feeds which case path.
+
+    Attributes
+    ----------
+    path : Path
+    rows : list of FsiRow
+    columns : dict
+        CSV column -> bar2d case path (fsi.columns).
+    """
 
     path: Path
     rows: list[FsiRow]
@@ -160,7 +168,16 @@ def read_fsi_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) 
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A head time series in SI: t (s), r (m, shape (n, 2))."""
+    """A head time series in SI.
+
+    Attributes
+    ----------
+    path : Path
+    t : ndarray, shape (n,), s
+        From 0, increasing.
+    r : ndarray, shape (n, 2), m
+        The head's (x, y).
+    """
 
     path: Path
     t: np.ndarray
