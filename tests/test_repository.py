@@ -28,7 +28,7 @@ def test_every_case_file_is_run_by_a_make_target():
 @pytest.mark.parametrize("command, path", make_targets())
 def test_every_case_file_validates(command, path):
     if command == "compare-exp":
-        from afms_cli.workflows.compare_exp.run import load_compare
+        from afms_cli.workflows.compare_exp.load import load_compare
 
         loaded = load_compare(REPO / path, run_fits=False)  # validates the fit files without solving them
         assert loaded.dma is not None or loaded.tasks
@@ -39,7 +39,7 @@ def test_every_case_file_validates(command, path):
         assert load_steer(REPO / path).spec.periods
         return
     if command == "fitk":
-        from afms_cli.workflows.fitk.run import load_fit
+        from afms_cli.workflows.fitk.load import load_fit
 
         loaded = load_fit(REPO / path)
         assert loaded.rows or loaded.spec.regression
