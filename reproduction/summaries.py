@@ -28,7 +28,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 TARGETS = ("chapter3", "chapter4", "chapter5")
-IGNORED_KEYS = {"run_dir", "case_hash", "cached", "files"}
+#: Keys that name the run or measure this machine's time, not a result.
+IGNORED_KEYS = {"run_dir", "case_hash", "cached", "files", "timing"}
 
 
 def case_lines(targets=TARGETS):
