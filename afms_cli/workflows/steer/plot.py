@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import io
 import os
 import tempfile
 from pathlib import Path
@@ -103,8 +104,12 @@ def _path(folder: Path, summary: dict) -> str:
     return save(fig, folder, "path.png")
 
 
+#: Frames per second of swimmer.gif.
+FPS = 12
+
+
 def _animation(folder: Path) -> str:
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    from PIL import Image
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     frames = read_table(folder / "frames.parquet")
@@ -129,13 +134,32 @@ def _animation(folder: Path) -> str:
         line.set_data(group["x_um"], group["y_um"])
         head.set_data(group["head_x_um"].iloc[:1], group["head_y_um"].iloc[:1])
         label.set_text(f"period {group['period'].iloc[0]:.1f}")
-        return line, head, label
 
-    animation = FuncAnimation(fig, draw, frames=len(groups), blit=False)
+    # Blitting: the static part (axes, head path, legend) is drawn once, with the layout; each frame restores it
+    # and draws only the centreline, the head and the title (matplotlib's PillowWriter would draw the whole
+    # figure, its layout included, for every frame: 0.3 s a frame here).
+    draw(0)
+    canvas = fig.canvas
+    first = io.BytesIO()
+    fig.savefig(first, format="rgba", dpi=fig.dpi)  # the first frame, whole, with the layout
+    images = [Image.frombuffer("RGBA", canvas.get_width_height(), first.getbuffer(), "raw", "RGBA", 0, 1)]
+    fig.set_layout_engine("none")
+    for artist in (line, head, label):
+        artist.set_animated(True)
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    for k in range(1, len(groups)):
+        draw(k)
+        canvas.restore_region(background)
+        for artist in (line, head, label):
+            ax.draw_artist(artist)
+        images.append(Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba()), "raw", "RGBA",
+                                       0, 1))
     handle, temporary = tempfile.mkstemp(prefix=".swimmer.gif.", suffix=".gif", dir=folder)
     os.close(handle)
     try:
-        animation.save(temporary, writer=PillowWriter(fps=12))
+        images[0].save(temporary, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / FPS),
+                       loop=0)
         os.chmod(temporary, 0o644)
         os.replace(temporary, folder / "swimmer.gif")
     finally:
