@@ -8,9 +8,9 @@ renders PNGs through the Agg canvas.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
+
+from afms_cli.engine.store import atomic_path
 
 #: (canonical unit, threshold, display unit, factor): values above threshold are shown in display units.
 DISPLAY_UNITS = (
@@ -100,14 +100,7 @@ def legend_if_labelled(ax, **kwargs) -> None:
 
 
 def save(fig, folder: Path, name: str) -> str:
-    """Save a figure as PNG in folder (atomically); returns the file name."""
-    path = Path(folder) / name
-    handle, temporary = tempfile.mkstemp(prefix=f".{name}.", suffix=".png", dir=folder)
-    os.close(handle)
-    try:
-        fig.savefig(temporary, dpi=130)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    finally:
-        Path(temporary).unlink(missing_ok=True)
+    """Save a figure as PNG in folder (atomically, engine.store.atomic_path); returns the file name."""
+    with atomic_path(Path(folder) / name) as temporary:
+        fig.savefig(temporary, dpi=130, format="png")
     return name

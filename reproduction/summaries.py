@@ -43,9 +43,11 @@ def case_lines(targets=TARGETS):
     return lines
 
 
-def record(path: Path, runs: Path, targets) -> None:
+def record(path: Path, runs: Path, targets, only=()) -> None:
     records = []
     for target, command, case_file in case_lines(targets):
+        if only and case_file not in only:
+            continue
         start = time.perf_counter()
         done = subprocess.run(
             [sys.executable, "-m", "afms_cli", command, case_file, "--json", "--runs", str(runs)],
@@ -119,8 +121,11 @@ def _compare_tables(dir_a: Path, dir_b: Path, out, label):
             out["table_largest"] = (float(rel[i]), f"{label}/{name}:{a.columns[i[1]]}")
 
 
-def compare(before: Path, after: Path) -> int:
+def compare(before: Path, after: Path, subset: bool = False) -> int:
     first, second = json.loads(before.read_text()), json.loads(after.read_text())
+    if subset:  # compare only the case files the second record holds
+        held = {(r["command"], r["file"]) for r in second}
+        first = [r for r in first if (r["command"], r["file"]) in held]
     problems, overall = 0, (0.0, "")
     pairs = {(r["command"], r["file"]): r for r in second}
     print(f"{'case file':42s} {'numbers':>8s} {'largest rel diff (JSON)':>24s} {'tables':>9s} "
@@ -159,14 +164,16 @@ def main() -> int:
     rec.add_argument("output", type=Path)
     rec.add_argument("--runs", type=Path, required=True)
     rec.add_argument("--targets", nargs="*", default=list(TARGETS))
+    rec.add_argument("--only", nargs="*", default=[], help="only these case files (as the Makefile names them)")
     cmp_ = sub.add_parser("compare")
     cmp_.add_argument("before", type=Path)
     cmp_.add_argument("after", type=Path)
+    cmp_.add_argument("--subset", action="store_true", help="compare only the case files `after` holds")
     args = parser.parse_args()
     if args.mode == "record":
-        record(args.output, args.runs, tuple(args.targets))
+        record(args.output, args.runs, tuple(args.targets), tuple(args.only))
         return 0
-    return compare(args.before, args.after)
+    return compare(args.before, args.after, args.subset)
 
 
 if __name__ == "__main__":

@@ -44,23 +44,29 @@ def check_finite(value: Any, command: str) -> None:
             check_finite(item, command)
 
 
-def merge_warnings(warnings: Iterable[dict]) -> list[dict]:
-    """Validity warnings, each bound once, with how many points raised it.
+def merge_warnings(warnings: Iterable[dict], by: tuple[str, ...] = ("bound",)) -> list[dict]:
+    """Validity warnings, each once, with how many points raised it (every command's warnings go through here).
 
     Parameters
     ----------
     warnings : iterable of dict
-        Each has 'bound' and 'message' (ValidityWarning.as_dict()), and 'points' (default 1) when it stands for
-        several points already. The first message of a bound is kept; the counts add up.
+        Each has 'bound' and 'message' (ValidityWarning.as_dict()), 'points' (default 1) when it stands for
+        several points already, and optionally 'where': a list naming the points that raised it.
+    by : tuple of str
+        The fields that make two warnings one: the bound (the first message is kept), or the bound and the
+        message (fitk keeps each message, naming its cases).
 
     Returns
     -------
     list of dict
-        In order of first appearance: the first dict's fields, with 'points' the total.
+        In order of first appearance: the first dict's fields, 'points' the total, 'where' the names joined.
     """
-    merged: dict[str, dict] = {}
+    merged: dict[tuple, dict] = {}
     for warning in warnings:
-        count = warning.get("points", 1)
-        item = merged.setdefault(warning["bound"], {**warning, "points": 0})
-        item["points"] += count
+        item = merged.setdefault(tuple(warning[name] for name in by), {**warning, "points": 0, "where": []})
+        item["points"] += warning.get("points", 1)
+        item["where"] += warning.get("where", [])
+    for item in merged.values():
+        if not item["where"]:
+            del item["where"]
     return list(merged.values())

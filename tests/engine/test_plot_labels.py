@@ -171,12 +171,13 @@ EXPECTED = {
 
 
 def _file_name(target) -> str:
-    """The PNG a savefig target becomes: plots.common.save writes '.<name>.<random>.png' then renames it."""
+    """The file a savefig target becomes: plotting.save writes '.<name>.<random>' (engine.store.atomic_path) and
+    renames it; a buffer is the first frame of steer's animation."""
     if isinstance(target, (str, Path)):
         name = Path(target).name
-        match = re.fullmatch(r"\.(.+?\.png)\..+\.png", name)
+        match = re.fullmatch(r"\.(.+?\.png)\.[^.]+", name)
         return match.group(1) if match else name
-    return "swimmer.gif"  # an animation writer grabbing a frame into a buffer
+    return "swimmer.gif"  # the animation's first frame, drawn into a buffer
 
 
 def _pyplot_figures() -> int:

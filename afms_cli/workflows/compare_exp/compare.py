@@ -15,7 +15,7 @@ from typing import Callable
 
 from afms_cli.errors import AfmsError, SolverError
 from afms_cli.engine.progress import quiet
-from afms_cli.engine.tables import table_column
+from afms_cli.engine.tables import merge_warnings, table_column
 from afms_cli.workflows.compare_exp.load import LoadedCompare, ModelBase, Task, calibration_group
 from afms_cli.workflows.compare_exp.predict import predict
 
@@ -63,12 +63,9 @@ def compare_with_experiments(loaded: LoadedCompare, jobs: int, progress: Callabl
              f"curve points on {min(jobs, len(tasks))} worker(s)")
     answers = _run_tasks(tasks, models, jobs, partial, progress)
     rows_by_label = {row.label: row for row in loaded.rows}
-    predictions, curves, seen_warnings = [], [], {}
+    predictions, curves = [], []
     for task, answer in zip(tasks, answers):
         model = models[task.model]
-        for bound, message in answer["warnings"]:
-            item = seen_warnings.setdefault(bound, {"bound": bound, "message": message, "points": 0})
-            item["points"] += 1
         if task.kind == "curve":
             curves.append({"model": model.name, "group": task.label, "f_Hz": task.frequency,
                            "y0a_um": _micro(task.amplitude), "Vpp_V": task.voltage, "V_model_um_s": answer["V_um_s"]})
@@ -88,7 +85,8 @@ def compare_with_experiments(loaded: LoadedCompare, jobs: int, progress: Callabl
             "Re_swimming": answer["Re_swimming"], "Re_oscillation": answer["Re_oscillation"],
             "E_Pa": answer["E_Pa"], "loss_factor": answer["loss_factor"],
         })
-    warnings = list(seen_warnings.values())
+    warnings = merge_warnings({"bound": bound, "message": message} for answer in answers
+                              for bound, message in answer["warnings"])
     for key, what in (("Re_swimming", "swimming"), ("Re_oscillation", "head oscillation")):
         worst = max(predictions, key=lambda p: p[key])
         over = sum(p[key] > spec.reynolds_limit for p in predictions)

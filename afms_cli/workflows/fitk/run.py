@@ -20,6 +20,7 @@ from typing import Any, Callable
 from afms_cli.errors import SolverError
 from afms_cli.engine.parallel import resumable_map
 from afms_cli.engine.pipeline import Outcome
+from afms_cli.engine.tables import merge_warnings
 from afms_cli.workflows.fitk import rows
 from afms_cli.workflows.fitk.load import LoadedFit, load_fit
 from afms_cli.workflows.fitk.tables import fit_entry, run_tables
@@ -144,15 +145,14 @@ def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], p
 
 def _warnings(answers: list[dict]) -> list[dict]:
     """Each warning once, naming the FSI cases that raised it ('points': how many)."""
-    seen: dict[tuple, list] = {}
+    raised = []
     for answer in answers:
-        raised = list(answer["warnings"])
+        for warning in answer["warnings"]:
+            raised.append({"bound": warning["bound"], "message": warning["message"], "where": [answer["case"]]})
         if not answer["converged"]:
-            raised.append({"bound": "fit_not_converged", "message": answer["message"]})
-        for warning in raised:
-            seen.setdefault((warning["bound"], warning["message"]), []).append(answer["case"])
-    return [{"bound": bound, "message": f"{', '.join(cases)}: {message}", "points": len(cases)}
-            for (bound, message), cases in seen.items()]
+            raised.append({"bound": "fit_not_converged", "message": answer["message"], "where": [answer["case"]]})
+    return [{"bound": item["bound"], "message": f"{', '.join(item['where'])}: {item['message']}", "points": item["points"]}
+            for item in merge_warnings(raised, by=("bound", "message"))]
 
 
 def _shared(loaded: LoadedFit, answers: list[dict]) -> dict:

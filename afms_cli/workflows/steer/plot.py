@@ -12,14 +12,12 @@
 from __future__ import annotations
 
 import io
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from afms_cli.plotting import figure, legend_if_labelled, save, set_title
-from afms_cli.engine.store import read_table
+from afms_cli.engine.store import atomic_path, read_table
 
 #: Heading arrows drawn along the path.
 ARROWS = 16
@@ -155,13 +153,7 @@ def _animation(folder: Path) -> str:
             ax.draw_artist(artist)
         images.append(Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba()), "raw", "RGBA",
                                        0, 1))
-    handle, temporary = tempfile.mkstemp(prefix=".swimmer.gif.", suffix=".gif", dir=folder)
-    os.close(handle)
-    try:
+    with atomic_path(folder / "swimmer.gif") as temporary:
         images[0].save(temporary, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / FPS),
                        loop=0)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, folder / "swimmer.gif")
-    finally:
-        Path(temporary).unlink(missing_ok=True)
     return "swimmer.gif"

@@ -13,6 +13,7 @@ from typing import Any
 
 from afms_cli.engine.pipeline import Outcome
 from afms_cli.engine.progress import Progress
+from afms_cli.engine.tables import merge_warnings
 from afms_cli.workflows.sweep.chunks import SweepPoints
 from afms_cli.workflows.sweep.report import reductions
 
@@ -100,12 +101,8 @@ def _result(sweep, table, points: SweepPoints) -> dict:
 
 def _warnings(table, messages: dict) -> list[dict]:
     """Validity warnings, once each, with the number of points that raised them."""
-    counts: dict[str, int] = {}
-    for item in table.column("warnings").to_pylist():
-        for bound in (item or "").split(","):
-            if bound:
-                counts[bound] = counts.get(bound, 0) + 1
-    return [{"bound": bound, "message": messages.get(bound, bound), "points": count} for bound, count in counts.items()]
+    return merge_warnings({"bound": bound, "message": messages.get(bound, bound)}
+                          for item in table.column("warnings").to_pylist() for bound in (item or "").split(",") if bound)
 
 
 def _empty_reports(sweep, table) -> list[dict]:
