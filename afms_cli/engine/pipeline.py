@@ -251,11 +251,6 @@ def _presented(entry: Command, result: RunResult, reported: dict | None) -> RunR
     return result if entry.present is None else entry.resolve("present")(result, reported)
 
 
-def run(command: str, case: str | Path | dict, **keywords: Any) -> RunResult:
-    """`execute`, under the name afms_cli.api and older scripts use."""
-    return execute(command, case, **keywords)
-
-
 def stored_run(store: RunStore, command: str, key: str, force: bool) -> RunResult | None:
     """The run the store already holds for this key (None if none, or with `force`)."""
     existing = store.find(command, key)

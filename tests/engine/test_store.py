@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from afms_cli.engine import pipeline as runs_module
+from afms_cli.engine import pipeline
 from afms_cli.engine import store
 from afms_cli.errors import SolverError
 
@@ -54,7 +54,7 @@ def test_solver_failure_writes_nothing_and_names_the_case(tmp_path, initial_case
 
     monkeypatch.setattr(beam1d, "response", broken)
     with pytest.raises(SolverError) as caught:
-        runs_module.run("beam1d", initial_case, runs_root=tmp_path)
+        pipeline.execute("beam1d", initial_case, runs_root=tmp_path)
     message = str(caught.value)
     assert "overflow" in message and "L=0.00025 m" in message and "E=2e+08 Pa" in message  # the case is named
     assert not any(p.name.startswith("beam1d") and any(p.iterdir()) for p in tmp_path.iterdir())
@@ -72,7 +72,7 @@ def test_non_finite_results_are_refused(tmp_path, initial_case, monkeypatch):
 
     monkeypatch.setattr(beam1d, "response", with_nan)
     with pytest.raises(SolverError, match="non-finite"):
-        runs_module.run("beam1d", initial_case, runs_root=tmp_path)
+        pipeline.execute("beam1d", initial_case, runs_root=tmp_path)
     assert not (tmp_path / "beam1d").exists() or not any((tmp_path / "beam1d").iterdir())
 
 
