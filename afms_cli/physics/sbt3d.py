@@ -66,7 +66,7 @@ import functools
 import math
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve
+from scipy.linalg import cholesky, solve_triangular
 
 #: 1 / (8 pi), the 3D Stokeslet's factor (mu = 1).
 INV_8PI = 1.0 / (8.0 * math.pi)
@@ -156,17 +156,20 @@ def blake_image(targets: np.ndarray, sources: np.ndarray) -> np.ndarray:
     return INV_8PI * image
 
 
-def _planar_stokeslet(x: np.ndarray, blob2: np.ndarray) -> np.ndarray:
-    """regularized_stokeslet's in-plane 2 x 2 block for x in the plane, shape x.shape[:-1] + (2, 2)."""
-    r2 = x[..., 0] ** 2 + x[..., 1] ** 2
+def _planar_stokeslet_matrix(points: np.ndarray, blob2: np.ndarray) -> np.ndarray:
+    """regularized_stokeslet's in-plane blocks between points (P, 2) in one plane, interleaved: (2P, 2P)."""
+    dx = points[:, None, 0] - points[None, :, 0]
+    dy = points[:, None, 1] - points[None, :, 1]
+    r2 = dx * dx + dy * dy
     d2 = r2 + blob2
     inv3 = INV_8PI / (d2 * np.sqrt(d2))
     iso = (r2 + 2.0 * blob2) * inv3
-    G = np.empty(x.shape[:-1] + (2, 2))
-    G[..., 0, 0] = iso + x[..., 0] ** 2 * inv3
-    G[..., 1, 1] = iso + x[..., 1] ** 2 * inv3
-    G[..., 0, 1] = G[..., 1, 0] = x[..., 0] * x[..., 1] * inv3
-    return G
+    n = points.shape[0]
+    G = np.empty((n, 2, n, 2))
+    G[:, 0, :, 0] = iso + dx * dx * inv3
+    G[:, 1, :, 1] = iso + dy * dy * inv3
+    G[:, 0, :, 1] = G[:, 1, :, 0] = dx * dy * inv3
+    return G.reshape(2 * n, 2 * n)
 
 
 @functools.lru_cache(maxsize=64)
@@ -246,12 +249,13 @@ def mobility_matrix(centres: np.ndarray, tangents: np.ndarray, half_length: floa
     dims = 3 if wall else 2
     if wall:
         G = regularized_stokeslet(P[:, None, :] - P[None, :, :], pair2) + blake_image(P[:, None, :], P[None, :, :])
+        G = G.transpose(0, 2, 1, 3).reshape(P.shape[0] * 3, P.shape[0] * 3)
     else:  # in the plane z = const the in-plane and z components decouple: the 2 x 2 block only
-        G = _planar_stokeslet(P[:, None, :2] - P[None, :, :2], pair2)
+        G = _planar_stokeslet_matrix(P[:, :2], pair2)
     Vflat = V[..., :dims].reshape(bars * quadrature, modes, dims)
-    # M[i a, j b] = sum_{k, k', p, q} V[i k a p] G[i k, j k', p, q] V[j k' b q]
+    # M[i a, j b] = sum_{k, k', p, q} V[i k a p] G[i k p, j k' q] V[j k' b q]
     width = quadrature * dims
-    Gb = G.transpose(0, 2, 1, 3).reshape(bars, width, bars * width)  # rows (i; k p), columns (j k' q)
+    Gb = G.reshape(bars, width, bars * width)  # rows (i; k p), columns (j k' q): a view
     Vb = V[..., :dims].transpose(0, 1, 3, 2).reshape(bars, width, modes)  # (i; k p; a)
     half = np.matmul(Vb.transpose(0, 2, 1), Gb)  # (i, a, j k' q), batched over i
     half = half.reshape(bars * modes, bars, width).transpose(1, 0, 2)  # (j, i a, k' q)
@@ -354,16 +358,37 @@ def _head_self(centre, radius, wall) -> np.ndarray:
     return M
 
 
+def in_plane_factor(M: np.ndarray, in_plane: int) -> np.ndarray:
+    """Lower Cholesky factor C of the in-plane mobility: (M^-1)_pp = (C C^T)^-1.
+
+    Without out-of-plane unknowns that block is M itself; with them (a wall) it is the Schur complement
+    M_pp - M_po M_oo^-1 M_op, the mobility of the in-plane wrenches when the out-of-plane velocities are
+    held at zero. Raises numpy.linalg.LinAlgError if M is not positive definite.
+    """
+    if M.shape[0] > in_plane:
+        outer = cholesky(M[in_plane:, in_plane:], lower=True, check_finite=False)
+        coupling = solve_triangular(outer, M[in_plane:, :in_plane], lower=True, check_finite=False)
+        M = M[:in_plane, :in_plane] - coupling.T @ coupling
+    return cholesky(M[:in_plane, :in_plane], lower=True, check_finite=False)
+
+
 def resistance_from_mobility(M: np.ndarray, in_plane: int) -> np.ndarray:
     """The in-plane resistance: the leading (in_plane x in_plane) block of M^-1 (Cholesky), symmetrised.
 
     Raises numpy.linalg.LinAlgError if M is not positive definite.
     """
-    factor = cho_factor(M, lower=False, check_finite=False)
-    rhs = np.zeros((M.shape[0], in_plane))
-    rhs[:in_plane] = np.eye(in_plane)
-    R = cho_solve(factor, rhs, check_finite=False)[:in_plane]
-    return 0.5 * (R + R.T)
+    C = in_plane_factor(M, in_plane)
+    inverse = solve_triangular(C, np.eye(in_plane), lower=True, check_finite=False)
+    return inverse.T @ inverse
+
+
+def projected_resistance(factor: np.ndarray, J: np.ndarray) -> np.ndarray:
+    """J^T R J for R = (C C^T)^-1 and C = in_plane_factor(...): the Gram matrix of C^-1 J (n_q x n_q).
+
+    One triangular solve with J's columns instead of R's: symmetric positive (semi-)definite by construction.
+    """
+    X = solve_triangular(factor, J, lower=True, check_finite=False)
+    return X.T @ X
 
 
 def local_mobility(tangents: np.ndarray, half_length: float, c_par: np.ndarray, c_perp: np.ndarray,

@@ -130,6 +130,18 @@ STOKES2D_DEFAULTS = {"spacing": 2e-6, "blob": 0.5, "domain": THESIS_DOMAIN, "wal
                      "wall_spacing": 5e-6, "poisson_ratio": 0.4, "richardson": True,
                      "resolution_check": True}
 STOKES2D_KEYS = tuple(STOKES2D_DEFAULTS)
+#: Defaults of the 3D slender-body drag (README, "The 3D slender-body model"): nonlocal, Gauss points
+#: per bar from 2 per blob, unbounded fluid (wall_distance none).
+SBT3D_DEFAULTS = {"interaction": "nonlocal", "points_per_blob": 2.0}
+SBT3D_KEYS = (*SBT3D_DEFAULTS, "wall_distance")
+#: sbt3d refuses a section whose largest dimension exceeds this fraction of L (the line of Stokeslets
+#: needs ln(L / a) well above 1), and warns above SBT3D_ACCURATE with the estimated error
+#: SBT3D_ERROR_FACTOR (W / L)^2 (prolate spheroids, tests/physics/test_sbt3d.py: 1-2 % at W / L = 0.1).
+SBT3D_SLENDERNESS_LIMIT = 0.3
+SBT3D_ACCURATE = 0.1
+SBT3D_ERROR_FACTOR = 2.0
+#: Most Gauss points per bar the sbt3d line may need (models.bar2d.slender.MAX_QUADRATURE).
+SBT3D_MAX_QUADRATURE = 48
 
 
 class Bar2DDrag(Section):
@@ -139,7 +151,8 @@ class Bar2DDrag(Section):
     (physics.stokes2d: regularized Stokeslets, a no-slip box by default), per unit depth times W_z.
     """
 
-    model: Literal["crft", "rft", "coefficients", "stokes2d"] = Field("crft", title="crft, rft, coefficients or stokes2d")
+    model: Literal["crft", "rft", "coefficients", "stokes2d", "sbt3d"] = Field(
+        "crft", title="crft, rft, coefficients, stokes2d or sbt3d")
     K: number() | list[number()] | KFormula | None = Field(
         None, title="CRFT factor K: one value, one per bar, or a formula {from: formulas.yaml, name: ...} (Table 4-1)")
     c_par: DragPerLength | list[DragPerLength] | None = Field(None, title="tangent drag per length (coefficients)")
@@ -157,6 +170,12 @@ class Bar2DDrag(Section):
         None, title="stokes2d: extrapolate the resistance from the spacing and twice it, R = 2 R(h) - R(2h) (default true)")
     resolution_check: bool | None = Field(
         None, title="stokes2d: run again with the spacing doubled and report V_ave's change (default true)")
+    interaction: Literal["nonlocal", "local"] | None = Field(
+        None, title="sbt3d: nonlocal 3D hydrodynamics (default), or local (RFT with the equivalent radii, no interaction)")
+    points_per_blob: number(gt=0.0, le=16.0) | None = Field(
+        None, title="sbt3d: Gauss points per blob length along the centreline (default 2; at least 2 per bar)")
+    wall_distance: Length | None = Field(
+        None, title="sbt3d: height of the swimming plane above a no-slip wall (default: none, unbounded fluid)")
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -172,6 +191,13 @@ class Bar2DDrag(Section):
         stray = [key for key in STOKES2D_KEYS if getattr(self, key) is not None]
         if self.model != "stokes2d" and stray:  # (outputs.field_* are checked by the case)
             raise ValueError(f"{', '.join(stray)} belong{'s' if len(stray) == 1 else ''} to model stokes2d, not {self.model}")
+        stray = [key for key in SBT3D_KEYS if getattr(self, key) is not None]
+        if self.model != "sbt3d" and stray:
+            raise ValueError(f"{', '.join(stray)} belong{'s' if len(stray) == 1 else ''} to model sbt3d, not {self.model}")
+        if self.model == "sbt3d":
+            for key, value in SBT3D_DEFAULTS.items():
+                if getattr(self, key) is None:
+                    object.__setattr__(self, key, value)
         if self.model == "stokes2d":
             for key, value in STOKES2D_DEFAULTS.items():
                 if getattr(self, key) is None:
@@ -182,10 +208,12 @@ class Bar2DDrag(Section):
 
     @model_serializer(mode="wrap")
     def _other_models_as_before(self, handler):
-        """A drag of another model normalises (and hashes) as it did before stokes2d existed."""
+        """A drag of another model normalises (and hashes) as it did before stokes2d and sbt3d existed."""
         data = handler(self)
-        if self.model != "stokes2d" and isinstance(data, dict):
-            for key in STOKES2D_KEYS:
+        if isinstance(data, dict):
+            for key in STOKES2D_KEYS if self.model != "stokes2d" else ():
+                data.pop(key, None)
+            for key in SBT3D_KEYS if self.model != "sbt3d" else ():
                 data.pop(key, None)
         return data
 
@@ -582,6 +610,37 @@ class Bar2DCase(RederivesMaterial, Section):
             if across + 2.0 * margin > height:
                 raise ValueError(f"drag.domain: the swimmer and its beat ({across * 1e6:.4g} um across) do not fit "
                                  f"in a box {height * 1e6:g} um high with {margin * 1e6:g} um to each wall")
+        return self
+
+
+    @model_validator(mode="after")
+    def _sbt3d_fits_the_case(self):
+        if self.drag.model != "sbt3d":
+            return self
+        drag, flagellum, head = self.drag, self.flagellum, self.head
+        if head.shape == "cylinder":
+            raise ValueError("drag model sbt3d: a 3D head is a sphere; give head.shape sphere (or none)")
+        if self.numerics.formulation != "reduced":
+            raise ValueError("drag model sbt3d runs with numerics.formulation reduced")
+        largest = max(flagellum.width, flagellum.depth or 0.0)
+        if largest > SBT3D_SLENDERNESS_LIMIT * flagellum.length:
+            raise ValueError(f"drag model sbt3d: the section's largest side ({largest * 1e6:.3g} um) is "
+                             f"{largest / flagellum.length:.3g} of the length; the slender-body line needs at most "
+                             f"{SBT3D_SLENDERNESS_LIMIT} (ln(L / a) well above 1)")
+        if drag.wall_distance is not None:
+            half = max(0.5 * (flagellum.depth if flagellum.depth is not None else flagellum.width), head.radius)
+            if drag.wall_distance <= half:
+                raise ValueError(f"drag.wall_distance ({drag.wall_distance * 1e6:.3g} um) must exceed the swimmer's "
+                                 f"half-width out of the plane ({half * 1e6:.3g} um): the swimmer would cut the wall")
+        # Gauss points per bar (models.bar2d.slender): a bound from the tip's smallest possible blob
+        tip = flagellum.width * (1.0 - flagellum.taper)
+        smallest_radius = tip / 2 if flagellum.section == "circular" else max(tip, flagellum.depth) / 4
+        blob = math.exp(0.75) * smallest_radius  # physics.sbt3d.blob_size with LOCAL_SPLIT 0.5, at least
+        points = math.ceil(drag.points_per_blob * flagellum.length / self.numerics.bars / blob)
+        if points > SBT3D_MAX_QUADRATURE:
+            raise ValueError(f"drag.points_per_blob: the tip's blob ({blob * 1e6:.3g} um) needs about {points} "
+                             f"Gauss points per bar of {flagellum.length / self.numerics.bars * 1e6:.3g} um "
+                             f"(at most {SBT3D_MAX_QUADRATURE}): use more bars or fewer points per blob")
         return self
 
 

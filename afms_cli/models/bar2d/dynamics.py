@@ -22,6 +22,7 @@ from scipy.linalg.lapack import dposv
 from afms_cli.errors import SolverError
 from afms_cli.models.bar2d.hydrodynamics import Stokes2D
 from afms_cli.models.bar2d.model import Model
+from afms_cli.models.bar2d.slender import SBT3D, SBT3DSpec
 from afms_cli.physics import bar_joint, bar_joint_full
 
 
@@ -88,8 +89,7 @@ class Dynamics:
             self.fixed = np.array([1, 2])
         self._last = None
         self.latest_time: float | None = None  # the latest time the integrator evaluated (for failures)
-        self.hydrodynamics = (Stokes2D(model.hydrodynamics, self.chain.bars, model.walls)
-                              if model.hydrodynamics is not None else None)  # drag model stokes2d
+        self.hydrodynamics = _hydrodynamics(model)  # drag models stokes2d and sbt3d
 
     # prescribed head motion (Eq 3.18 at the root): y_root = xi sin 2 pi t, theta_1 = theta_0 + theta_a sin(2 pi t + phi);
     # tethered: x_root = R cos theta_1(0) too, the root's starting x (the head centre starts at the origin)
@@ -152,7 +152,8 @@ class Dynamics:
         flow : physics.bar_joint.Flow or None
         """
         force = self.applied_force(t, q)
-        if self.hydrodynamics is not None:  # the outline's 2D Stokes resistance replaces the bars' drag
+        flow = self.model.flow.at(q, self.lever, t) if self.model.flow is not None else None
+        if self.hydrodynamics is not None:  # the 2D outline's or the 3D line's resistance replaces the bars' drag
             try:
                 matrix = self.hydrodynamics.generalized(q) + self.prepared.damping_matrix
             except SolverError as error:  # the swimmer reached a wall: say when
@@ -160,9 +161,17 @@ class Dynamics:
                                   f"(period {int(t) + 1})") from error
             rhs = -(self.prepared.stiffness_matrix @ q)  # Eq 4.35, elastic part
             rhs[:3] += force
-            return bar_joint.Assembly(matrix, rhs), None
-        flow = self.model.flow.at(q, self.lever, t) if self.model.flow is not None else None
+            if flow is not None:  # the bodies' drag against the flow at each one (Eq B.21/B.22's J^T R u)
+                J = self.hydrodynamics.body_map(q)
+                rhs += J.T @ (self.hydrodynamics.resistance(q) @ self._body_flow(flow))
+            return bar_joint.Assembly(matrix, rhs), flow
         return bar_joint.assemble(self.prepared, q, force, flow), flow
+
+    def _body_flow(self, flow: bar_joint.Flow) -> np.ndarray:
+        """The flow as the bodies' rigid motions (u_x, u_y, 0) at the head centre and the bars' midpoints."""
+        bodies = [flow.bars] if self.model.chain.head_radius <= 0 else [flow.head[None, :], flow.bars]
+        u = np.vstack(bodies)
+        return np.column_stack([u, np.zeros(u.shape[0])]).reshape(-1)
 
     def solve_rates(self, t: float, q: np.ndarray):
         """Full q_dot at (t, q) and the assembly it came from: (q_dot, system, flow)."""
@@ -217,3 +226,13 @@ class Dynamics:
             bar_flow=None if flow is None else flow.bars, head_flow=None if flow is None else flow.head)
         X_dot = np.linalg.solve(matrix, rhs)  # a prescribed head is refused with this route (models.bar2d.case)
         return np.concatenate([X_dot[:2], X_dot[2::3][1:]])
+
+
+def _hydrodynamics(model: Model):
+    """The drag model's resistance of the whole swimmer (Stokes2D, SBT3D), or None for the bars' local drag."""
+    spec = model.hydrodynamics
+    if spec is None:
+        return None
+    if isinstance(spec, SBT3DSpec):
+        return SBT3D(spec, model.chain.bars)
+    return Stokes2D(spec, model.chain.bars, model.walls)

@@ -152,6 +152,26 @@ def one_blas_thread(spec: Stokes2DSpec | None):
     return threadpool_limits(limits=1, user_api="blas")
 
 
+def body_map(q: np.ndarray, lever: np.ndarray, has_head: bool) -> np.ndarray:
+    """J: q_dot -> the bodies' rigid motions (v_x, v_y, omega), shape (3B, N+2): the head (if any) first.
+
+    A bar's midpoint velocity is G_i q_dot (physics.bar_joint.velocity_maps) and its rate theta_i_dot; the
+    head's are (x_0_dot, y_0_dot, theta_1_dot). Shared by the drag models stokes2d and sbt3d.
+    """
+    bars = lever.shape[0]
+    n = bars + 2
+    G = bar_joint.velocity_maps(q, lever)  # (N, 2, N+2), the bars' midpoint velocities
+    bar_rows = np.zeros((bars, 3, n))
+    bar_rows[:, :2, :] = G
+    bar_rows[np.arange(bars), 2, 2 + np.arange(bars)] = 1.0
+    rows = bar_rows.reshape(3 * bars, n)
+    if has_head:
+        head = np.zeros((3, n))
+        head[0, 0] = head[1, 1] = head[2, 2] = 1.0
+        rows = np.vstack([head, rows])
+    return rows
+
+
 @dataclass
 class Counters:
     """Work of one integration: resistance evaluations and reuses, wall-kernel builds, seconds per part."""
@@ -215,17 +235,7 @@ class Stokes2D:
 
     def body_map(self, q: np.ndarray) -> np.ndarray:
         """J: q_dot -> the bodies' rigid motions (v_x, v_y, omega), shape (3B, N+2) (module docstring)."""
-        n = self.bars + 2
-        G = bar_joint.velocity_maps(q, self.lever)  # (N, 2, N+2), the bars' midpoint velocities
-        bar_rows = np.zeros((self.bars, 3, n))
-        bar_rows[:, :2, :] = G
-        bar_rows[np.arange(self.bars), 2, 2 + np.arange(self.bars)] = 1.0
-        rows = bar_rows.reshape(3 * self.bars, n)
-        if self.spec.head_radius > 0:
-            head = np.zeros((3, n))
-            head[0, 0] = head[1, 1] = head[2, 2] = 1.0
-            rows = np.vstack([head, rows])
-        return rows
+        return body_map(q, self.lever, self.spec.head_radius > 0)
 
     # the fluid
     def _wall_term(self, points: np.ndarray) -> np.ndarray:

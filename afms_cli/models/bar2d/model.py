@@ -25,6 +25,7 @@ import numpy as np
 
 from afms_cli.models.bar2d.case import Bar2DCase, is_harmonic, is_schedule
 from afms_cli.models.bar2d.hydrodynamics import Stokes2DSpec, factorised_walls, one_blas_thread, stokes2d_spec
+from afms_cli.models.bar2d.slender import SBT3DSpec, sbt3d_spec
 from afms_cli.physics import bar_joint, crft, k_formulas, uniform
 from afms_cli.physics.drag import rft_drag_coefficients
 from afms_cli.schema.k_formula import KFormula
@@ -167,7 +168,7 @@ class Model:
     K: np.ndarray | None
     head_reynolds: float | None
     breakpoints: tuple  # periods: the schedules' corners inside the run (the integration stops at each)
-    hydrodynamics: Stokes2DSpec | None = None  # drag model stokes2d (models.bar2d.hydrodynamics)
+    hydrodynamics: Stokes2DSpec | SBT3DSpec | None = None  # drag models stokes2d (hydrodynamics), sbt3d (slender)
     walls: object | None = None  # stokes2d: physics.stokes2d.Walls, factorised once per solve
 
     @property
@@ -209,7 +210,7 @@ def drag_coefficients(case: Bar2DCase, widths: np.ndarray):
             K = np.broadcast_to(np.asarray(drag.K, float), (bars,)).copy()
         c_par, c_perp = crft.crft_drag_coefficients(fluid.viscosity, flagellum.length, widths, K)  # Eq 4.12/4.20
         return np.asarray(c_par, float), np.asarray(c_perp, float), K
-    if drag.model in ("rft", "stokes2d"):  # stokes2d: RFT's, for S_p only (its drag is the outline's)
+    if drag.model in ("rft", "stokes2d", "sbt3d"):  # stokes2d, sbt3d: RFT's, for S_p only (the drag is theirs)
         c_par, c_perp = rft_drag_coefficients(fluid.viscosity, flagellum.length, widths)  # Eq 3.20/3.21
         return np.asarray(c_par, float), np.asarray(c_perp, float), None
     c_par = np.broadcast_to(np.asarray(drag.c_par, float), (bars,)).copy()
@@ -280,6 +281,9 @@ def build_model(case: Bar2DCase) -> Model:
         plane_strain = 1.0 / (1.0 - case.drag.poisson_ratio**2)
         modulus, material_viscosity = modulus * plane_strain, material_viscosity * plane_strain
         c_H, c_HR, reynolds = 0.0, 0.0, None
+    if case.drag.model == "sbt3d":  # the 3D line's and sphere's resistance (models.bar2d.slender)
+        hydrodynamics = sbt3d_spec(case, l, widths)
+        c_H, c_HR, reynolds = 0.0, 0.0, None
     chain = bar_joint.BarChain(
         half_length=1.0, head_radius=case.head.radius / l,
         c_par=c_par / mu, c_perp=c_perp / mu,
@@ -318,9 +322,9 @@ def build_model(case: Bar2DCase) -> Model:
     )
 
 
-def _walls(hydrodynamics: Stokes2DSpec | None):
+def _walls(hydrodynamics: Stokes2DSpec | SBT3DSpec | None):
     """stokes2d: the box's walls factorised once for the whole solve (one BLAS thread); None otherwise."""
-    if hydrodynamics is None:
+    if not isinstance(hydrodynamics, Stokes2DSpec):
         return None
     with one_blas_thread(hydrodynamics):
         return factorised_walls(hydrodynamics)

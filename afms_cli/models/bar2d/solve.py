@@ -28,6 +28,7 @@ from afms_cli.models.bar2d.amplitude import force_amplitude, solve_amplitude
 from afms_cli.models.bar2d.case import Bar2DCase
 from afms_cli.models.bar2d.flowfields import flow_fields, hydrodynamics_summary, resolution_check, wall_gaps
 from afms_cli.models.bar2d.hydrodynamics import Stokes2D, one_blas_thread
+from afms_cli.models.bar2d.slender import sbt3d_summary
 from afms_cli.models.bar2d.integrate import Integration, integrate
 from afms_cli.models.bar2d.measure import body_angle, measure
 from afms_cli.models.bar2d.model import Model, build_model, sperm_number
@@ -74,7 +75,7 @@ def solve_point(case: Bar2DCase, progress: Callable[[str], None] = lambda messag
 
 def _stokes2d_threads(case: Bar2DCase):
     """One BLAS thread for the whole of a stokes2d solve (its fields and checks too): one_blas_thread."""
-    return one_blas_thread(case.drag if case.drag.model == "stokes2d" else None)
+    return one_blas_thread(case.drag if case.drag.model in ("stokes2d", "sbt3d") else None)
 
 
 def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResult:
@@ -127,8 +128,10 @@ def _solve_point(case: Bar2DCase, progress: Callable[[str], None]) -> PointResul
         summary["integrator_fallbacks"] = run.fallbacks
     if model.head_reynolds is not None:
         summary["head_reynolds"] = model.head_reynolds
-    if model.hydrodynamics is not None:
+    if case.drag.model == "stokes2d":
         _add_stokes2d(model, case, run, motion, summary, tables)
+    elif case.drag.model == "sbt3d":
+        summary["hydrodynamics"] = sbt3d_summary(case, model.hydrodynamics)
     for key, value in summary.items():
         if isinstance(value, float) and not math.isfinite(value):
             raise SolverError(f"bar2d produced a non-finite {key}")

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from afms_cli.models.bar2d.case import Bar2DCase
+from afms_cli.models.bar2d.case import SBT3D_ACCURATE, SBT3D_ERROR_FACTOR, Bar2DCase
 from afms_cli.models.bar2d.integrate import Integration
 from afms_cli.models.bar2d.measure import Motion
 from afms_cli.models.bar2d.model import Model, formula_regressor
@@ -57,7 +57,15 @@ def validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) ->
         warnings.append(ValidityWarning("plane_strain", "flagellum.second_moment out_of_plane with drag model stokes2d: "
                                         "the strip bends as if W_z were its in-plane thickness, not as the 2D strip "
                                         "(plane strain, E W_y^3 / (12 (1 - nu^2)) per depth) it is drawn as"))
-    if slenderness > SLENDERNESS_BOUND * (1 + BOUND_SLACK) and not stokes2d:  # stokes2d needs no slenderness
+    sbt3d = case.drag.model == "sbt3d"
+    if sbt3d:  # the 3D line's own bound, on the section's largest dimension (models.bar2d.case)
+        largest_side = max(fl.width, fl.depth or 0.0) / fl.length
+        if largest_side > SBT3D_ACCURATE * (1 + BOUND_SLACK):
+            error = SBT3D_ERROR_FACTOR * largest_side**2
+            warnings.append(ValidityWarning("sbt3d_slenderness", f"the section's largest side / L = {largest_side:.3g} "
+                                            f"exceeds {SBT3D_ACCURATE}: the slender-body line's error is about "
+                                            f"{SBT3D_ERROR_FACTOR:g} (W/L)^2 = {100 * error:.2g} % (prolate spheroids)"))
+    if slenderness > SLENDERNESS_BOUND * (1 + BOUND_SLACK) and not (stokes2d or sbt3d):  # they have their own
         warnings.append(ValidityWarning("rft_slenderness", f"W_y0/L = {slenderness:.3g} exceeds {SLENDERNESS_BOUND}: "
                                         "slender-body drag (Eq 3.20/3.21, 4.12/4.20) assumes a slender flagellum"))
     reynolds = float(reynolds_number(fluid.density, motion.V_ave, fl.length, fluid.viscosity))
