@@ -24,7 +24,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from afms_cli.models.bar2d.case import Bar2DCase, is_harmonic, is_schedule
-from afms_cli.models.bar2d.hydrodynamics import Stokes2DSpec, factorised_walls, one_blas_thread, stokes2d_spec
+from afms_cli.models.bar2d.hydrodynamics import (
+    Stokes2DSpec,
+    factorised_walls,
+    one_blas_thread,
+    stokes2d_spec,
+)
 from afms_cli.models.bar2d.slender import SBT3DSpec, sbt3d_spec
 from afms_cli.physics import bar_joint, crft, k_formulas, uniform
 from afms_cli.physics.drag import rft_drag_coefficients

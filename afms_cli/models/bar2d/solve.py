@@ -26,12 +26,17 @@ import numpy as np
 from afms_cli.errors import SolverError
 from afms_cli.models.bar2d.amplitude import force_amplitude, solve_amplitude
 from afms_cli.models.bar2d.case import Bar2DCase
-from afms_cli.models.bar2d.flowfields import flow_fields, hydrodynamics_summary, resolution_check, wall_gaps
+from afms_cli.models.bar2d.flowfields import (
+    flow_fields,
+    hydrodynamics_summary,
+    resolution_check,
+    wall_gaps,
+)
 from afms_cli.models.bar2d.hydrodynamics import Stokes2D, one_blas_thread
-from afms_cli.models.bar2d.slender import sbt3d_summary
 from afms_cli.models.bar2d.integrate import Integration, integrate
 from afms_cli.models.bar2d.measure import body_angle, measure
 from afms_cli.models.bar2d.model import Model, build_model, sperm_number
+from afms_cli.models.bar2d.slender import sbt3d_summary
 from afms_cli.models.bar2d.validity import validity
 from afms_cli.models.base import PointResult, naming_the_case
 from afms_cli.physics import bar_joint
