@@ -2,7 +2,7 @@
 PYTHON ?= python3
 AFMS ?= afms
 
-.PHONY: install test test-slow chapter3 reproduce3 chapter4 reproduce4 chapter5 reproduce5 fsi2d fsi2d-studies bench clean-runs
+.PHONY: install test test-slow chapter3 reproduce3 chapter4 reproduce4 chapter5 reproduce5 fsi2d fsi2d-studies sbt3d bench clean-runs
 
 install:
 	$(PYTHON) -m pip install -e '.[test]'
@@ -106,6 +106,18 @@ fsi2d-studies:
 	$(AFMS) bar2d configs/fsi2d/studies/sperm.yaml
 	$(AFMS) sweep configs/fsi2d/studies/bars.yaml
 
+# REPRODUCTION.md's issue #17 (3D nonlocal slender-body hydrodynamics): the Sec 4.2 swimmers, their
+# convergence, the CRFT K that matches them, Table 5-1 with every model, Fig 4-20 in 3D; about 20 minutes
+sbt3d:
+	$(AFMS) bar2d configs/sbt3d/sec4-2-uniform.yaml
+	$(AFMS) bar2d configs/sbt3d/sec4-2-sperm.yaml
+	$(AFMS) bar2d configs/sbt3d/studies/convergence.yaml
+	$(AFMS) bar2d configs/sbt3d/studies/k-study.yaml
+	$(AFMS) fitk configs/sbt3d/k-study-fit.yaml
+	$(AFMS) compare-exp configs/sbt3d/table5-1.yaml
+	$(AFMS) steer configs/sbt3d/fig4-20.yaml
+	$(PYTHON) benchmarks/ribbons3d.py
+
 bench:
 	$(PYTHON) benchmarks/bench_beam1d_band.py
 	$(PYTHON) benchmarks/bench_cli.py
@@ -117,6 +129,7 @@ bench:
 	$(PYTHON) benchmarks/bench_bad_input.py
 	$(PYTHON) benchmarks/bench_plot.py
 	$(PYTHON) benchmarks/bench_stokes2d.py
+	$(PYTHON) benchmarks/bench_sbt3d.py
 
 clean-runs:
 	rm -rf runs

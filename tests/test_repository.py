@@ -22,7 +22,9 @@ def test_every_case_file_is_run_by_a_make_target():
     materials = [path for path in (CONFIGS / "materials").glob("*.yaml") if not path.name.endswith(".master.yaml")]
     shipped = {str(path.relative_to(REPO)) for path in [*CONFIGS.glob("*.yaml"), *(CONFIGS / "fsi").glob("*.yaml"),
                                                         *(CONFIGS / "fsi2d").glob("*.yaml"),
-                                                        *(CONFIGS / "fsi2d" / "studies").glob("*.yaml"), *materials]}
+                                                        *(CONFIGS / "fsi2d" / "studies").glob("*.yaml"),
+                                                        *(CONFIGS / "sbt3d").glob("*.yaml"),
+                                                        *(CONFIGS / "sbt3d" / "studies").glob("*.yaml"), *materials]}
     assert shipped == listed
 
 
@@ -58,7 +60,8 @@ def test_every_case_file_validates(command, path):
 
 
 #: The swimmer cases other files refer to (configs/swimmers/), and the command each one is a case of.
-SWIMMERS = {"sec3-9-kaynak": "beam1d", "kaynak-bar2d": "bar2d", "L1": "bar2d", "kaynak-stokes2d": "bar2d"}
+SWIMMERS = {"sec3-9-kaynak": "beam1d", "kaynak-bar2d": "bar2d", "L1": "bar2d", "kaynak-stokes2d": "bar2d",
+            "kaynak-sbt3d": "bar2d", "kaynak-sbt3d-fsi": "bar2d"}
 
 
 def test_every_swimmer_case_validates():

@@ -260,23 +260,34 @@ def mobility_matrix(centres: np.ndarray, tangents: np.ndarray, half_length: floa
     half = np.matmul(Vb.transpose(0, 2, 1), Gb)  # (i, a, j k' q), batched over i
     half = half.reshape(bars * modes, bars, width).transpose(1, 0, 2)  # (j, i a, k' q)
     bar_block = np.matmul(half, Vb).transpose(1, 0, 2).reshape(bars * modes, bars * modes)  # (i a, j b)
-    bar_block += _local_block(tangents, normals, half_length, local, wall)
-    bar_block = bar_block.reshape(bars, modes, bars, modes)
+    _add_local(bar_block, tangents, normals, half_length, local, wall)
     has_head = head_centre is not None and head_radius > 0.0
     head_modes = (6 if wall else 3) if has_head else 0
     n_plane = 3 * (bars + (1 if has_head else 0))
     n = n_plane + (2 * bars + (3 if has_head else 0) if wall else 0)
-    index = _unknown_index(bars, has_head, wall)
     M = np.empty((n, n))
-    bar_index = index["bars"]  # (N, modes) -> position
-    M[np.ix_(bar_index.ravel(), bar_index.ravel())] = bar_block.reshape(bars * modes, bars * modes)
+    if not wall:  # the unknowns in order: the head's 3, then the bars' (x, y, theta)
+        M[head_modes:, head_modes:] = bar_block
+        head_index = slice(0, head_modes)
+        bar_index = slice(head_modes, n)
+    else:
+        index = _unknown_index(bars, has_head, wall)
+        bar_index = index["bars"].ravel()
+        head_index = index.get("head")
+        M[np.ix_(bar_index, bar_index)] = bar_block
     if has_head:
-        head_index = index["head"]
-        H = _head_rows(head_centre, head_radius, P, blob2, wall)  # (head_modes, m N, 3)
-        cross = np.einsum("hpd,pad->hpa", H[..., :dims], Vflat).reshape(head_modes, bars, quadrature, modes).sum(axis=2)
-        M[np.ix_(head_index, bar_index.ravel())] = cross.reshape(head_modes, bars * modes)
-        M[np.ix_(bar_index.ravel(), head_index)] = cross.reshape(head_modes, bars * modes).T
-        M[np.ix_(head_index, head_index)] = _head_self(head_centre, head_radius, wall)
+        H = _head_rows(head_centre, head_radius, P, blob2, wall)  # (head_modes, m N, dims)
+        cross = np.einsum("hpd,pad->hpa", H, Vflat).reshape(head_modes, bars, quadrature, modes).sum(axis=2)
+        cross = cross.reshape(head_modes, bars * modes)
+        head_self = _head_self(head_centre, head_radius, wall)
+        if wall:
+            M[np.ix_(head_index, bar_index)] = cross
+            M[np.ix_(bar_index, head_index)] = cross.T
+            M[np.ix_(head_index, head_index)] = head_self
+        else:
+            M[head_index, bar_index] = cross
+            M[bar_index, head_index] = cross.T
+            M[head_index, head_index] = head_self
     return 0.5 * (M + M.T)
 
 
@@ -299,45 +310,67 @@ def _unknown_index(bars: int, has_head: bool, wall: bool) -> dict:
     return index
 
 
-def _local_block(tangents, normals, half_length, local, wall) -> np.ndarray:
-    """The local term's Galerkin block: bar-diagonal, lambda / (8 pi) on each mode's mass (analytic)."""
+def _add_local(bar_block: np.ndarray, tangents, normals, half_length, local, wall) -> None:
+    """Add the local term's Galerkin block to bar_block (in place): bar-diagonal, lambda / (8 pi) on each
+    mode's mass (analytic)."""
     lam_t, lam_n, lam_z = (np.asarray(c, float) for c in local)
     bars = tangents.shape[0]
     modes = 5 if wall else 3
-    block = np.zeros((bars, modes, bars, modes))
+    block = bar_block.reshape(bars, modes, bars, modes)  # a view
     t2, n2 = tangents[:, :2], normals[:, :2]
     uniform = INV_8PI / (2.0 * half_length)  # int (1 / 2l)^2 ds
     moment = INV_8PI * 1.5 / half_length**3  # int (3 s / 2 l^3)^2 ds
     i = np.arange(bars)
     Lam = lam_t[:, None, None] * t2[:, :, None] * t2[:, None, :] + lam_n[:, None, None] * n2[:, :, None] * n2[:, None, :]
-    block[i, :2, i, :2] = uniform * Lam
-    block[i, 2, i, 2] = moment * lam_n
+    for a in range(2):
+        for b in range(2):
+            block[i, a, i, b] += uniform * Lam[:, a, b]
+    block[i, 2, i, 2] += moment * lam_n
     if wall:
-        block[i, 3, i, 3] = uniform * lam_z
-        block[i, 4, i, 4] = moment * lam_z
-    return block.reshape(bars * modes, bars * modes)
+        block[i, 3, i, 3] += uniform * lam_z
+        block[i, 4, i, 4] += moment * lam_z
 
 
 def _head_rows(centre, radius, points, blob2, wall) -> np.ndarray:
-    """Each head unknown's velocity row against a unit force at each point, shape (modes, P, 3).
+    """Each head unknown's velocity row against a unit force at each point, shape (modes, P, dims).
 
     Force rows: (1 + R^2/6 Lap) G_eps (Faxen), plus the Stokeslet's image with a wall; torque rows:
-    curl / 2 of G_eps (regularized_rotlet). Order F_x, F_y, T_z (, F_z, T_x, T_y).
+    curl / 2 of G_eps (regularized_rotlet). Order F_x, F_y, T_z (, F_z, T_x, T_y); dims 2 without a wall
+    (the head and the points in one plane: only in-plane components), 3 with one.
     """
     x = centre[None, :] - points  # from each point to the head
+    if not wall:
+        return _planar_head_rows(x[:, :2], radius, blob2)
     K = regularized_stokeslet(x, blob2) + (radius**2 / 6.0) * regularized_laplacian(x, blob2)
-    if wall:
-        K = K + blake_image(np.broadcast_to(centre, points.shape), points)
+    K = K + blake_image(np.broadcast_to(centre, points.shape), points)
     c = regularized_rotlet(x, blob2)
     eye = np.eye(3)
 
     def torque_row(axis):  # Omega . e = c (x cross f) . e = c f . (e cross x)
         return c[:, None] * np.cross(eye[axis][None, :], x)
 
-    rows = [K[:, 0, :], K[:, 1, :], torque_row(2)]
-    if wall:
-        rows += [K[:, 2, :], torque_row(0), torque_row(1)]
-    return np.stack(rows)
+    return np.stack([K[:, 0, :], K[:, 1, :], torque_row(2), K[:, 2, :], torque_row(0), torque_row(1)])
+
+
+def _planar_head_rows(x: np.ndarray, radius: float, blob2: np.ndarray) -> np.ndarray:
+    """_head_rows in one plane, shape (3, P, 2): the in-plane parts of (1 + R^2/6 Lap) G_eps and of the rotlet."""
+    r2 = x[:, 0] ** 2 + x[:, 1] ** 2
+    d2 = r2 + blob2
+    root = np.sqrt(d2)
+    inv3 = 1.0 / (d2 * root)
+    inv5 = inv3 / d2
+    inv7 = inv5 / d2
+    faxen = radius**2 / 6.0
+    iso = (r2 + 2.0 * blob2) * inv3 + faxen * (2.0 * r2 * r2 + 7.0 * blob2 * r2 - 10.0 * blob2 * blob2) * inv7
+    dyad = inv3 - faxen * 3.0 * (2.0 * r2 + 7.0 * blob2) * inv7
+    c = -0.5 * (2.0 * r2 + 5.0 * blob2) * inv5  # regularized_rotlet x 8 pi
+    rows = np.empty((3, x.shape[0], 2))
+    rows[0, :, 0] = iso + dyad * x[:, 0] ** 2
+    rows[0, :, 1] = rows[1, :, 0] = dyad * x[:, 0] * x[:, 1]
+    rows[1, :, 1] = iso + dyad * x[:, 1] ** 2
+    rows[2, :, 0] = -c * x[:, 1]  # (e_z cross x) = (-x_y, x_x)
+    rows[2, :, 1] = c * x[:, 0]
+    return INV_8PI * rows
 
 
 def _head_self(centre, radius, wall) -> np.ndarray:
@@ -408,12 +441,14 @@ def local_mobility(tangents: np.ndarray, half_length: float, c_par: np.ndarray, 
         M[0, 0] = M[1, 1] = 1.0 / (6.0 * math.pi * head_radius)
         M[2, 2] = 1.0 / (8.0 * math.pi * head_radius**3)
         offset = 3
-    for i in range(bars):
-        t = tangents[i, :2]
-        nrm = np.array([-t[1], t[0]])
-        k = offset + 3 * i
-        M[k:k + 2, k:k + 2] = (np.outer(t, t) / c_par[i] + np.outer(nrm, nrm) / c_perp[i]) / (2.0 * half_length)
-        M[k + 2, k + 2] = 1.5 / (c_perp[i] * half_length**3)
+    t, nrm = tangents[:, :2], np.column_stack([-tangents[:, 1], tangents[:, 0]])
+    blocks = (t[:, :, None] * t[:, None, :] / c_par[:, None, None]
+              + nrm[:, :, None] * nrm[:, None, :] / c_perp[:, None, None]) / (2.0 * half_length)
+    rows = offset + 3 * np.arange(bars)
+    for a in range(2):
+        for b in range(2):
+            M[rows + a, rows + b] = blocks[:, a, b]
+    M[rows + 2, rows + 2] = 1.5 / (c_perp * half_length**3)
     return M
 
 

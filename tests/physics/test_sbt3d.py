@@ -237,3 +237,18 @@ def test_head_and_line_interact_as_stokeslets_far_apart():
     stokeslet_xx, stokeslet_yy = 2.0 / (8 * math.pi * r), 1.0 / (8 * math.pi * r)
     assert M[0, 3] == pytest.approx(stokeslet_xx, rel=1e-3)
     assert M[1, 4] == pytest.approx(stokeslet_yy, rel=1e-3)
+
+
+def test_planar_head_rows_are_the_3d_kernels_in_plane():
+    """Without a wall the head's rows use closed forms in the plane: they equal the 3D kernels' in-plane
+    parts, (1 + R^2/6 Lap) G_eps and curl / 2 (round-off)."""
+    rng = np.random.default_rng(RNG_SEED)
+    points = np.column_stack([rng.uniform(-5, 5, (7, 2)), np.zeros(7)])
+    blob2 = rng.uniform(0.1, 2.0, 7)
+    centre, radius = np.array([0.3, -0.2, 0.0]), 1.3
+    rows = sbt3d._head_rows(centre, radius, points, blob2, wall=False)
+    x = centre - points
+    K = sbt3d.regularized_stokeslet(x, blob2) + radius**2 / 6 * sbt3d.regularized_laplacian(x, blob2)
+    torque = sbt3d.regularized_rotlet(x, blob2)[:, None] * np.cross(np.array([0.0, 0.0, 1.0]), x)
+    expected = np.stack([K[:, 0, :2], K[:, 1, :2], torque[:, :2]])
+    assert np.allclose(rows, expected, rtol=1e-12, atol=1e-15)
