@@ -190,3 +190,54 @@ def test_bad_sbt3d_input_is_one_line_exit_2_and_nothing_written(tmp_path, app, l
     runs = tmp_path / "runs"
     result = invoke(app, "bar2d", write(tmp_path, raw), "--runs", runs)
     assert_refused(result, expected, runs)
+
+
+def test_afms_steer_takes_an_sbt3d_swimmer_with_its_magnet_and_acoustic_fluid(tmp_path):
+    """afms steer runs an sbt3d swimmer unchanged: its magnet torque through Dynamics' hook and the fluid's
+    acoustic oscillation through the bodies' drag (J^T R u); the field's torque turns it."""
+    from afms_cli import api
+
+    swimmer = copy.deepcopy(CHEAP)
+    swimmer["numerics"] = {"bars": 8, "velocity_periods": 1, "rtol": 1e-5}
+    headings = []
+    for strength in ("0 mT", "5 mT"):
+        result = api.steer({"swimmer": swimmer, "periods": 2, "magnet": {"moment": "2e-7 A*m^2"},
+                            "acoustic_fluid": {"amplitude": "5 um"},
+                            "schedule": [{"actuator": "acoustic_force", "periods": [0, 2], "value": "2 mN"},
+                                         {"actuator": "acoustic_angle", "periods": [0, 2], "value": "90 deg"},
+                                         {"actuator": "field_angle", "periods": [0, 2], "value": "60 deg"},
+                                         {"actuator": "field_strength", "periods": [0, 2], "value": strength}]},
+                           runs_root=tmp_path / strength.replace(" ", "")).result
+        assert result["displacement_um"] > 0 and np.isfinite(result["final_body_angle_deg"])
+        headings.append(result["final_body_angle_deg"])
+    assert abs(headings[1] - headings[0]) > 0.1  # degrees; the field's torque turns the body
+
+
+def test_a_uniform_flow_carries_an_sbt3d_swimmer_with_it():
+    """A uniform background flow and no forcing: the swimmer drifts with the flow (the bodies' drag against
+    u at each one, Eq B.21/B.22's J^T R u): V = u to the integrator's tolerance."""
+    raw = copy.deepcopy(CHEAP)
+    raw["actuation"] = {"frequency": "4600 Hz"}
+    raw["flow"] = {"velocity_x": "100 um/s", "velocity_y": "-40 um/s"}
+    case = Bar2DCommandCase.model_validate(raw, context={"point": True})
+    model = build_model(case)
+    motion = measure(model, case, integrate(model, case))
+    assert motion.velocity[0] == pytest.approx(100e-6, rel=1e-5)
+    assert motion.velocity[1] == pytest.approx(-40e-6, rel=1e-5)
+
+
+def test_a_sweep_over_an_sbt3d_case(tmp_path, app):
+    """afms sweep runs sbt3d points (2 workers) and reports each one's V_ave."""
+    base = write(tmp_path, CHEAP, "base.yaml")
+    sweep = {"title": "sbt3d sweep", "command": "bar2d", "base": "base.yaml",
+             "axes": [{"parameter": "drag.interaction", "values": ["nonlocal", "local"]}],
+             "report": [{"kind": "lines", "x": "drag.interaction", "value": "V_ave_um_s"}]}
+    assert base.exists()
+    result = invoke(app, "sweep", write(tmp_path, sweep, "sweep.yaml"), "--json", "--runs", tmp_path / "runs")
+    assert result.exit_code == 0, result.output
+    payload = json.loads(result.stdout)
+    assert payload["points"] == 2 and payload["points_failed"] == 0
+    import pandas as pd
+
+    table = pd.read_parquet(payload["table"])
+    assert np.isfinite(table["V_ave_um_s"]).all() and table["V_ave_um_s"].nunique() == 2  # nonlocal differs from local
