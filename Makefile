@@ -114,6 +114,7 @@ sbt3d:
 	$(AFMS) bar2d configs/sbt3d/studies/convergence.yaml
 	$(AFMS) bar2d configs/sbt3d/studies/k-study.yaml
 	$(AFMS) fitk configs/sbt3d/k-study-fit.yaml
+	$(AFMS) fitk configs/sbt3d/k-study-fit-out_of_plane.yaml
 	$(AFMS) compare-exp configs/sbt3d/table5-1.yaml
 	$(AFMS) steer configs/sbt3d/fig4-20.yaml
 	$(PYTHON) benchmarks/ribbons3d.py

@@ -17,3 +17,4 @@ models:
      K: {fit: ../fsi/table5-1.yaml}}
   - {name: "afms 2D FSI (stokes2d), 20 Pa s", command: bar2d, case: ../swimmers/kaynak-stokes2d.yaml}
   - {name: "bar-joint, 3D SBT, force-driven, 20 Pa s", command: bar2d, case: ../swimmers/kaynak-sbt3d-fsi.yaml}
+curves: {points: 0}  # the rows only (a stokes2d curve point costs a minute)
