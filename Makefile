@@ -117,6 +117,8 @@ sbt3d:
 	$(AFMS) fitk configs/sbt3d/k-study-fit-out_of_plane.yaml
 	$(AFMS) compare-exp configs/sbt3d/table5-1.yaml
 	$(AFMS) steer configs/sbt3d/fig4-20.yaml
+	$(AFMS) steer configs/sbt3d/fig4-20-crft.yaml
+	$(AFMS) bar2d configs/sbt3d/sec4-2-sperm-crft.yaml
 	$(PYTHON) benchmarks/ribbons3d.py
 
 bench:
