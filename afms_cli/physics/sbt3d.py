@@ -156,19 +156,46 @@ def blake_image(targets: np.ndarray, sources: np.ndarray) -> np.ndarray:
     return INV_8PI * image
 
 
-def _planar_stokeslet_matrix(points: np.ndarray, blob2: np.ndarray) -> np.ndarray:
+def _scratch(workspace: dict | None, name: str, shape: tuple) -> np.ndarray:
+    """A work array of the given shape: the workspace's (reused from call to call) or a new one.
+
+    A caller that evaluates many states (models.bar2d.slender) keeps a dict, so that arrays of a few
+    hundred kB are not allocated and freed at every evaluation: glibc returns such blocks to the system
+    and page-faults them back, which made one evaluation 2-3 times slower (BENCHMARKS.md). Results do
+    not depend on it.
+    """
+    if workspace is None:
+        return np.empty(shape)
+    array = workspace.get(name)
+    if array is None or array.shape != shape:
+        array = workspace[name] = np.empty(shape)
+    return array
+
+
+def _planar_stokeslet_matrix(points: np.ndarray, blob2: np.ndarray, workspace: dict | None = None) -> np.ndarray:
     """regularized_stokeslet's in-plane blocks between points (P, 2) in one plane, interleaved: (2P, 2P)."""
-    dx = points[:, None, 0] - points[None, :, 0]
-    dy = points[:, None, 1] - points[None, :, 1]
-    r2 = dx * dx + dy * dy
-    d2 = r2 + blob2
-    inv3 = INV_8PI / (d2 * np.sqrt(d2))
-    iso = (r2 + 2.0 * blob2) * inv3
     n = points.shape[0]
-    G = np.empty((n, 2, n, 2))
-    G[:, 0, :, 0] = iso + dx * dx * inv3
-    G[:, 1, :, 1] = iso + dy * dy * inv3
-    G[:, 0, :, 1] = G[:, 1, :, 0] = dx * dy * inv3
+    dx = _scratch(workspace, "dx", (n, n))
+    dy = _scratch(workspace, "dy", (n, n))
+    r2 = _scratch(workspace, "r2", (n, n))
+    inv3 = _scratch(workspace, "inv3", (n, n))
+    iso = _scratch(workspace, "iso", (n, n))
+    np.subtract(points[:, None, 0], points[None, :, 0], out=dx)
+    np.subtract(points[:, None, 1], points[None, :, 1], out=dy)
+    np.multiply(dx, dx, out=r2)
+    r2 += dy * dy
+    np.add(r2, blob2, out=inv3)  # d2 = r^2 + eps^2
+    np.multiply(inv3, np.sqrt(inv3), out=inv3)
+    np.divide(INV_8PI, inv3, out=inv3)  # 1 / (8 pi d2^(3/2))
+    np.add(r2, 2.0 * blob2, out=iso)
+    iso *= inv3
+    G = _scratch(workspace, "G", (n, 2, n, 2))
+    np.multiply(dx * dx, inv3, out=G[:, 0, :, 0])
+    G[:, 0, :, 0] += iso
+    np.multiply(dy * dy, inv3, out=G[:, 1, :, 1])
+    G[:, 1, :, 1] += iso
+    np.multiply(dx * dy, inv3, out=G[:, 0, :, 1])
+    G[:, 1, :, 0] = G[:, 0, :, 1]
     return G.reshape(2 * n, 2 * n)
 
 
@@ -204,7 +231,7 @@ def _bar_modes(normals3: np.ndarray, half_length: float, xi: np.ndarray, weights
 
 def mobility_matrix(centres: np.ndarray, tangents: np.ndarray, half_length: float, blobs: np.ndarray,
                     local: tuple, quadrature: int, head_centre: np.ndarray | None = None,
-                    head_radius: float = 0.0, wall: bool = False) -> np.ndarray:
+                    head_radius: float = 0.0, wall: bool = False, workspace: dict | None = None) -> np.ndarray:
     """The swimmer's Galerkin mobility M (symmetric positive definite): velocities = M wrenches.
 
     Unknowns, in-plane first: the head's (F_x, F_y, T_z) if it has one, each bar's (F_x, F_y, T_z); with
@@ -232,10 +259,12 @@ def mobility_matrix(centres: np.ndarray, tangents: np.ndarray, half_length: floa
     head_radius : float
     wall : bool
         A no-slip wall at z = 0 (Blake's images; module docstring).
+    workspace : dict, optional
+        Work arrays reused from call to call (`_scratch`); the result does not depend on it.
 
     Returns
     -------
-    ndarray, shape (n, n): n = 3B (+ 2N + 3 with a wall), B the bodies.
+    ndarray, shape (n, n): n = 3B (+ 2N + 3 with a wall), B the bodies. A new array.
     """
     bars = centres.shape[0]
     xi, w = _gauss(quadrature)
@@ -251,15 +280,17 @@ def mobility_matrix(centres: np.ndarray, tangents: np.ndarray, half_length: floa
         G = regularized_stokeslet(P[:, None, :] - P[None, :, :], pair2) + blake_image(P[:, None, :], P[None, :, :])
         G = G.transpose(0, 2, 1, 3).reshape(P.shape[0] * 3, P.shape[0] * 3)
     else:  # in the plane z = const the in-plane and z components decouple: the 2 x 2 block only
-        G = _planar_stokeslet_matrix(P[:, :2], pair2)
+        G = _planar_stokeslet_matrix(P[:, :2], pair2, workspace)
     Vflat = V[..., :dims].reshape(bars * quadrature, modes, dims)
     # M[i a, j b] = sum_{k, k', p, q} V[i k a p] G[i k p, j k' q] V[j k' b q]
     width = quadrature * dims
     Gb = G.reshape(bars, width, bars * width)  # rows (i; k p), columns (j k' q): a view
     Vb = V[..., :dims].transpose(0, 1, 3, 2).reshape(bars, width, modes)  # (i; k p; a)
-    half = np.matmul(Vb.transpose(0, 2, 1), Gb)  # (i, a, j k' q), batched over i
-    half = half.reshape(bars * modes, bars, width).transpose(1, 0, 2)  # (j, i a, k' q)
-    bar_block = np.matmul(half, Vb).transpose(1, 0, 2).reshape(bars * modes, bars * modes)  # (i a, j b)
+    half = np.matmul(Vb.transpose(0, 2, 1), Gb, out=_scratch(workspace, "half", (bars, modes, bars * width)))
+    half = half.reshape(bars * modes, bars, width).transpose(1, 0, 2)  # (j, i a, k' q), a view
+    product = np.matmul(half, Vb, out=_scratch(workspace, "product", (bars, bars * modes, modes)))  # (j, i a, b)
+    bar_block = _scratch(workspace, "bar_block", (bars * modes, bars * modes))
+    np.copyto(bar_block.reshape(bars * modes, bars, modes), product.transpose(1, 0, 2))  # (i a, j b)
     _add_local(bar_block, tangents, normals, half_length, local, wall)
     has_head = head_centre is not None and head_radius > 0.0
     head_modes = (6 if wall else 3) if has_head else 0

@@ -161,6 +161,7 @@ class SBT3D:
         self.lever = bar_joint.lever_matrix(bars, 1.0, spec.head_radius)
         self.counters = Counters()
         self._last: tuple | None = None
+        self._workspace: dict = {}  # physics.sbt3d's work arrays, reused from state to state
 
     @property
     def unknowns(self) -> int:
@@ -191,7 +192,8 @@ class SBT3D:
         if s.head_radius > 0:
             head = np.array([q[0], q[1], s.height if s.height is not None else 0.0])
         return sbt3d.mobility_matrix(centres, tangents, 1.0, s.blobs, tuple(s.local), s.quadrature,
-                                     head_centre=head, head_radius=s.head_radius, wall=s.height is not None)
+                                     head_centre=head, head_radius=s.head_radius, wall=s.height is not None,
+                                     workspace=self._workspace)
 
     def factor(self, q: np.ndarray) -> np.ndarray:
         """The in-plane mobility's Cholesky factor at state q (physics.sbt3d.in_plane_factor), kept for reuse."""
