@@ -140,8 +140,12 @@ SBT3D_KEYS = (*SBT3D_DEFAULTS, "wall_distance")
 SBT3D_SLENDERNESS_LIMIT = 0.3
 SBT3D_ACCURATE = 0.1
 SBT3D_ERROR_FACTOR = 2.0
-#: Most Gauss points per bar the sbt3d line may need (models.bar2d.slender.MAX_QUADRATURE).
+#: Most Gauss points per bar the sbt3d line may need (models.bar2d.slender.line_resolution), and on the
+#: whole line: its dense matrices take about 100 bytes (580 with a wall) per pair of points, so 4000
+#: (1500) points are 1.6 GB (1.3 GB).
 SBT3D_MAX_QUADRATURE = 48
+SBT3D_MAX_LINE_POINTS = 4000
+SBT3D_MAX_LINE_POINTS_WALL = 1500
 
 
 class Bar2DDrag(Section):
@@ -627,20 +631,37 @@ class Bar2DCase(RederivesMaterial, Section):
             raise ValueError(f"drag model sbt3d: the section's largest side ({largest * 1e6:.3g} um) is "
                              f"{largest / flagellum.length:.3g} of the length; the slender-body line needs at most "
                              f"{SBT3D_SLENDERNESS_LIMIT} (ln(L / a) well above 1)")
+        if drag.interaction == "local" and drag.wall_distance is not None:
+            raise ValueError("drag.interaction local has no wall (each bar's RFT drag alone): remove drag.wall_distance "
+                             "or use interaction nonlocal")
+        if head.rotational_drag == "none":
+            raise ValueError("head.rotational_drag none: drag model sbt3d takes the sphere head's rotation from 3D "
+                             "Stokes flow (8 pi mu R_H^3 and its coupling); remove it")
+        if drag.wall_distance is not None and self.flow is not None:
+            raise ValueError("drag model sbt3d: a uniform background flow above a no-slip wall is not a Stokes flow; "
+                             "remove flow or drag.wall_distance")
+        from afms_cli.models.bar2d.slender import line_resolution  # numpy and the section solves: sbt3d only
+
+        resolution = line_resolution(self)
         if drag.wall_distance is not None:
-            half = max(0.5 * (flagellum.depth if flagellum.depth is not None else flagellum.width), head.radius)
-            if drag.wall_distance <= half:
-                raise ValueError(f"drag.wall_distance ({drag.wall_distance * 1e6:.3g} um) must exceed the swimmer's "
-                                 f"half-width out of the plane ({half * 1e6:.3g} um): the swimmer would cut the wall")
-        # Gauss points per bar (models.bar2d.slender): a bound from the tip's smallest possible blob
-        tip = flagellum.width * (1.0 - flagellum.taper)
-        smallest_radius = tip / 2 if flagellum.section == "circular" else max(tip, flagellum.depth) / 4
-        blob = math.exp(0.75) * smallest_radius  # physics.sbt3d.blob_size with LOCAL_SPLIT 0.5, at least
-        points = math.ceil(drag.points_per_blob * flagellum.length / self.numerics.bars / blob)
-        if points > SBT3D_MAX_QUADRATURE:
-            raise ValueError(f"drag.points_per_blob: the tip's blob ({blob * 1e6:.3g} um) needs about {points} "
-                             f"Gauss points per bar of {flagellum.length / self.numerics.bars * 1e6:.3g} um "
-                             f"(at most {SBT3D_MAX_QUADRATURE}): use more bars or fewer points per blob")
+            blob = float(resolution.blobs.max())
+            bound = max(blob, 2.0 * head.radius)
+            if drag.wall_distance < bound:
+                raise ValueError(
+                    f"drag.wall_distance ({drag.wall_distance * 1e6:.3g} um) must be at least {bound * 1e6:.3g} um: the "
+                    f"line's blob ({blob * 1e6:.3g} um; nearer, its smoothed force reaches through the wall) and twice the "
+                    f"head radius ({2e6 * head.radius:.3g} um; nearer, the head's first-reflection wall correction fails)")
+        bar = flagellum.length / self.numerics.bars
+        if resolution.quadrature > SBT3D_MAX_QUADRATURE:
+            raise ValueError(f"drag.points_per_blob: the smallest blob ({resolution.blobs.min() * 1e6:.3g} um) needs "
+                             f"{resolution.quadrature} Gauss points per bar of {bar * 1e6:.3g} um (at most "
+                             f"{SBT3D_MAX_QUADRATURE}): use more bars or fewer points per blob")
+        points = resolution.quadrature * self.numerics.bars
+        limit = SBT3D_MAX_LINE_POINTS_WALL if drag.wall_distance is not None else SBT3D_MAX_LINE_POINTS
+        if points > limit:
+            raise ValueError(f"numerics.bars: {self.numerics.bars} bars of {resolution.quadrature} Gauss points are "
+                             f"{points} points on the line (at most {limit}{' with a wall' if drag.wall_distance else ''}: "
+                             "the dense mobility's memory grows as their square); use fewer bars or points per blob")
         return self
 
 

@@ -163,11 +163,11 @@ class Dynamics:
             rhs[:3] += force
             if flow is not None:  # the bodies' drag against the flow at each one (Eq B.21/B.22's J^T R u)
                 J = self.hydrodynamics.body_map(q)
-                rhs += J.T @ (self.hydrodynamics.resistance(q) @ self._body_flow(flow))
+                rhs += J.T @ (self.hydrodynamics.resistance(q) @ self.body_flow(flow))
             return bar_joint.Assembly(matrix, rhs), flow
         return bar_joint.assemble(self.prepared, q, force, flow), flow
 
-    def _body_flow(self, flow: bar_joint.Flow) -> np.ndarray:
+    def body_flow(self, flow: bar_joint.Flow) -> np.ndarray:
         """The flow as the bodies' rigid motions (u_x, u_y, 0) at the head centre and the bars' midpoints."""
         bodies = [flow.bars] if self.model.chain.head_radius <= 0 else [flow.head[None, :], flow.bars]
         u = np.vstack(bodies)

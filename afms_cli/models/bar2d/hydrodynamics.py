@@ -324,10 +324,15 @@ class Stokes2D:
         J = self.body_map(q)
         return J.T @ self.resistance(q) @ J
 
-    def fluid_force(self, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
-        """The total force of the fluid on the swimmer, shape (2,), solver units (for a tethered thrust)."""
-        J = self.body_map(q)
-        wrench = -(self.resistance(q) @ (J @ q_dot)).reshape(-1, 3)
+    def fluid_force(self, q: np.ndarray, q_dot: np.ndarray, body_flow: np.ndarray | None = None) -> np.ndarray:
+        """The total force of the fluid on the swimmer, shape (2,), solver units (for a tethered thrust).
+
+        body_flow : the background flow as the bodies' rigid motions (Dynamics.body_flow), or None.
+        """
+        motion = self.body_map(q) @ q_dot
+        if body_flow is not None:
+            motion = motion - body_flow
+        wrench = -(self.resistance(q) @ motion).reshape(-1, 3)
         return wrench[:, :2].sum(axis=0)
 
     def flow_field(self, q: np.ndarray, q_dot: np.ndarray, targets: np.ndarray):

@@ -70,8 +70,8 @@ class Motion:
 def period_thrusts(model: Model, run: Integration, samples: int) -> np.ndarray:
     """Mean fluid force (N) along the initial tip -> head axis over each period, shape (periods,).
 
-    The fluid force (physics.bar_joint.fluid_force; with drag model stokes2d, the outline's resistance
-    times its motion) at every sample, averaged over each period by the trapezoid rule (exact for a
+    The fluid force (physics.bar_joint.fluid_force; with drag models stokes2d and sbt3d, the bodies'
+    resistance times their motion relative to the flow) at every sample, averaged over each period by the trapezoid rule (exact for a
     settled periodic force's harmonics below samples / 2).
     """
     dynamics = Dynamics(model)
@@ -80,7 +80,8 @@ def period_thrusts(model: Model, run: Integration, samples: int) -> np.ndarray:
     for i, (t, q) in enumerate(zip(run.t, run.q)):
         q_dot, _, flow = dynamics.solve_rates(t, q)
         if dynamics.hydrodynamics is not None:
-            force = dynamics.hydrodynamics.fluid_force(q, q_dot)
+            relative = None if flow is None else dynamics.body_flow(flow)
+            force = dynamics.hydrodynamics.fluid_force(q, q_dot, relative)
         else:
             force = bar_joint.fluid_force(dynamics.prepared, q, q_dot, flow)
         along[i] = force @ backwards

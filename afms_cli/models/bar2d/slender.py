@@ -94,9 +94,37 @@ def equivalent_radii(case, widths: np.ndarray) -> np.ndarray:
     return out
 
 
+#: Slack below an integer before quadrature_points rounds up (its ratio comes from exp and log).
+CEILING_SLACK = 1e-9
+
+
 def quadrature_points(blobs: np.ndarray, half_length: float, points_per_blob: float) -> int:
     """Gauss points per bar: at least 2, and the bar 2l over the smallest blob times points_per_blob."""
-    return max(2, math.ceil(points_per_blob * 2.0 * half_length / float(np.min(blobs))))
+    return max(2, math.ceil(points_per_blob * 2.0 * half_length / float(np.min(blobs)) - CEILING_SLACK))
+
+
+@dataclass(frozen=True)
+class LineResolution:
+    """What the line of a case needs, in m: the bars' widths W_y,i, equivalent radii (N, 3), blobs, and the
+    Gauss points per bar. models.bar2d.case checks it; sbt3d_spec builds the solver's spec from it."""
+
+    widths: np.ndarray
+    radii: np.ndarray
+    blobs: np.ndarray
+    quadrature: int
+
+
+def line_resolution(case) -> LineResolution:
+    """The line's resolution for a case (its bars' proximal widths, Eq 4.39, as every bar2d model)."""
+    from afms_cli.physics import crft
+
+    flagellum, bars = case.flagellum, case.numerics.bars
+    widths = crft.bar_widths(flagellum.width, flagellum.taper, flagellum.taper_power, bars)
+    radii = equivalent_radii(case, np.asarray(widths, float))
+    blobs = sbt3d.blob_size(radii[:, 0], radii[:, 1], radii[:, 2])
+    half_length = flagellum.length / (2 * bars)
+    return LineResolution(np.asarray(widths, float), radii, blobs,
+                          quadrature_points(blobs, half_length, case.drag.points_per_blob))
 
 
 def sbt3d_spec(case, length_unit: float, widths: np.ndarray) -> SBT3DSpec:
@@ -228,7 +256,13 @@ class SBT3D:
         self.counters.seconds["solve"] += time.perf_counter() - started
         return A
 
-    def fluid_force(self, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
-        """The total force of the fluid on the swimmer, shape (2,), solver units (for a tethered thrust)."""
-        wrench = -(self.resistance(q) @ (self.body_map(q) @ q_dot)).reshape(-1, 3)
+    def fluid_force(self, q: np.ndarray, q_dot: np.ndarray, body_flow: np.ndarray | None = None) -> np.ndarray:
+        """The total force of the fluid on the swimmer, shape (2,), solver units (for a tethered thrust).
+
+        body_flow : the background flow as the bodies' rigid motions (Dynamics.body_flow), or None.
+        """
+        motion = self.body_map(q) @ q_dot
+        if body_flow is not None:
+            motion = motion - body_flow
+        wrench = -(self.resistance(q) @ motion).reshape(-1, 3)
         return wrench[:, :2].sum(axis=0)

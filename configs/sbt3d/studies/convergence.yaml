@@ -19,5 +19,5 @@ series:
   - {label: "N = 10, 8 points per blob", set: {numerics.bars: 10, drag.points_per_blob: 8.0}}
   - {label: "rtol 1e-7", set: {numerics.rtol: 1.0e-7}}
   - {label: "local (RFT, equivalent radii)", set: {drag.interaction: local}}
-  - {label: "wall 30 um below", set: {drag.wall_distance: 30 um}}
+  - {label: "wall 50 um below", set: {drag.wall_distance: 50 um}}
   - {label: "wall 100 um below", set: {drag.wall_distance: 100 um}}

@@ -79,13 +79,13 @@ def _first_harmonic(model, t, states):
 
 
 def test_small_heave_matches_the_linear_solution_of_the_same_equations():
-    """A root heaved by y0a = 0.01 um (5.6e-5 L), clamped (theta0a = 0): the nonlinear run against the linear
-    equations A(q0) q_dot = -K q about the straight state, A(q0) the nonlocal resistance there (constant
-    matrices; scipy's Radau). The tip's first harmonic in period 8 agrees to O((y0a / L)^2) ~ 3e-9 plus
-    the integrators' tolerances (rtol 1e-9 / 1e-10): bound 1e-5. The linear equations run to 300 periods
-    reach their frequency-domain solution (i omega A + K) Q = forcing: the slowest mode decays by 0.074 per
-    period (measured), so e^-22 is left of the start."""
-    from scipy.integrate import solve_ivp
+    """A root heaved by y0a = 0.01 um (5.6e-5 L), clamped (theta0a = 0): the nonlinear run against the exact
+    solution of the linear equations A(q0) q_dot = -K q about the straight state, A(q0) the nonlocal
+    resistance there: the frequency-domain part (i omega A + K) Q = forcing plus the transient from rest,
+    expm(B t) (-Re Q), B = -A_ff^-1 K_ff (its slowest mode decays by 0.074 per period: e^-0.6 is left at
+    period 8, so the transient matters). The tip's first harmonic in period 8 agrees to O((y0a / L)^2) ~ 3e-9
+    plus the integrator's rtol (1e-9) on the beat: bound 1e-5."""
+    from scipy.linalg import expm
 
     raw = copy.deepcopy(CHEAP)
     raw["actuation"] = {"frequency": "4600 Hz", "head_motion": {"y0a": "0.01 um", "theta0a": 0.0}}
@@ -103,35 +103,26 @@ def test_small_heave_matches_the_linear_solution_of_the_same_equations():
     K = dynamics.prepared.stiffness_matrix
     f, p = dynamics.free, dynamics.fixed  # prescribed: y_0 = y0a sin(2 pi t), theta_1 = 0
     heave, omega = model.prescribed.heave, 2.0 * math.pi
-
-    def linear_rates(t, y):
-        q_p = np.array([heave * math.sin(omega * t), 0.0])
-        q_p_dot = np.array([omega * heave * math.cos(omega * t), 0.0])
-        return np.linalg.solve(A[np.ix_(f, f)], -K[np.ix_(f, f)] @ y - K[np.ix_(f, p)] @ q_p - A[np.ix_(f, p)] @ q_p_dot)
-
-    def linear_harmonic(periods):
-        t = periods - 1.0 + np.arange(samples) / samples
-        solution = solve_ivp(linear_rates, (0.0, periods), np.zeros(f.size), method="Radau", rtol=1e-10,
-                             atol=1e-12 * heave, t_eval=t)
-        states = np.zeros((t.size, model.bars + 2))
-        states[:, f] = solution.y.T
-        states[:, 1] = heave * np.sin(omega * t)
-        return _first_harmonic(model, t, states)
-
-    linear = linear_harmonic(8.0)
+    Q_p = np.array([-1j * heave, 0.0])  # y0a sin(omega t) = Re(-i y0a e^(i omega t))
+    Q_f = np.linalg.solve(1j * omega * A[np.ix_(f, f)] + K[np.ix_(f, f)],
+                          -(1j * omega * A[np.ix_(f, p)] + K[np.ix_(f, p)]) @ Q_p)
+    B = -np.linalg.solve(A[np.ix_(f, f)], K[np.ix_(f, f)])
+    t = run.t[last]
+    states = np.zeros((t.size, model.bars + 2))
+    for k, time in enumerate(t):
+        states[k, f] = (Q_f * np.exp(1j * omega * time)).real - expm(B * time) @ Q_f.real
+        states[k, p] = (Q_p * np.exp(1j * omega * time)).real
+    linear = _first_harmonic(model, t, states)
     assert abs(nonlinear - linear) < 1e-5 * abs(linear)
     assert abs(linear) > 0.05 * heave  # the tip does move (not a vacuous comparison)
-    Q_p = np.array([-1j * heave, 0.0])
     Q = np.zeros(model.bars + 2, complex)
-    Q[f] = np.linalg.solve(1j * omega * A[np.ix_(f, f)] + K[np.ix_(f, f)],
-                           -(1j * omega * A[np.ix_(f, p)] + K[np.ix_(f, p)]) @ Q_p)
-    Q[p] = Q_p
-    steady = Q[1] + model.chain.head_radius * Q[2] + 2.0 * Q[2:].sum()  # y_tip to first order
-    assert abs(linear_harmonic(300.0) - steady) < 1e-6 * abs(steady)
+    Q[f], Q[p] = Q_f, Q_p
+    steady = Q[1] + model.chain.head_radius * Q[2] + 2.0 * Q[2:].sum()  # y_tip to first order, settled
+    assert abs(linear - steady) > 1e-4 * abs(steady)  # period 8 is not yet settled: the transient was needed
 
 
 def test_a_wall_far_away_is_no_wall_and_a_near_one_slows_the_beat():
-    """wall_distance 1e4 L changes V_ave and y0a by O(a / h) ~ 1e-5 (the images' strength); a wall 30 um below
+    """wall_distance 1e4 L changes V_ave and y0a by O(a / h) ~ 1e-5 (the images' strength); a wall 60 um below
     the plane adds drag, so the same force beats less."""
     free = _motion(copy.deepcopy(CHEAP))[2]
     far = copy.deepcopy(CHEAP)
@@ -140,7 +131,7 @@ def test_a_wall_far_away_is_no_wall_and_a_near_one_slows_the_beat():
     assert far_motion.y0a == pytest.approx(free.y0a, rel=1e-4)
     assert far_motion.V_ave == pytest.approx(free.V_ave, rel=1e-3)
     near = copy.deepcopy(CHEAP)
-    near["drag"] = {"model": "sbt3d", "wall_distance": "30 um"}
+    near["drag"] = {"model": "sbt3d", "wall_distance": "60 um"}  # the bound: 2 R_H = 50 um, the blob 26.5 um
     assert _motion(near)[2].y0a < 0.95 * free.y0a
 
 
@@ -171,11 +162,21 @@ def test_other_drag_models_hash_as_before():
 BAD = {
     "cylinder head": ({"head": {"shape": "cylinder", "radius": "25 um", "depth": "25 um"}}, "a 3D head is a sphere"),
     "not slender": ({"flagellum": {"width": "60 um"}}, "needs at most 0.3"),
-    "wall inside the swimmer": ({"drag": {"model": "sbt3d", "wall_distance": "20 um"}}, "must exceed the swimmer's half-width"),
+    "wall inside the line's blob": ({"drag": {"model": "sbt3d", "wall_distance": "20 um"}}, "must be at least"),
+    "local with a wall": ({"drag": {"model": "sbt3d", "interaction": "local", "wall_distance": "80 um"}},
+                          "interaction local has no wall"),
+    "no head rotational drag": ({"head": {"shape": "sphere", "radius": "25 um", "rotational_drag": "none"}},
+                                "head.rotational_drag none"),
+    "a uniform flow over a wall": ({"drag": {"model": "sbt3d", "wall_distance": "80 um"},
+                                    "flow": {"velocity_x": "1 um/s"}}, "not a Stokes flow"),
+    "too many points on the line": ({"flagellum": {"length": "2 mm", "width": "4 um", "taper": 0.0},
+                                     "numerics": {"bars": 400}, "drag": {"model": "sbt3d", "points_per_blob": 16}},
+                                    "points on the line"),
     "sbt3d key with crft": ({"drag": {"model": "crft", "K": 3.2, "wall_distance": "50 um"}}, "belongs to model sbt3d"),
     "unknown interaction": ({"drag": {"model": "sbt3d", "interaction": "nonlocl"}}, "drag.interaction"),
     "wall distance in a force unit": ({"drag": {"model": "sbt3d", "wall_distance": "2 N"}}, "drag.wall_distance"),
-    "too many Gauss points": ({"flagellum": {"taper": 0.9}, "numerics": {"bars": 2}}, "Gauss points per bar"),
+    "too many Gauss points": ({"flagellum": {"taper": 0.9}, "numerics": {"bars": 2}, "drag": {"model": "sbt3d", "points_per_blob": 16}},
+                              "Gauss points per bar"),
     "full formulation": ({"numerics": {"formulation": "full"}}, "formulation reduced"),
 }
 
@@ -224,6 +225,22 @@ def test_a_uniform_flow_carries_an_sbt3d_swimmer_with_it():
     motion = measure(model, case, integrate(model, case))
     assert motion.velocity[0] == pytest.approx(100e-6, rel=1e-5)
     assert motion.velocity[1] == pytest.approx(-40e-6, rel=1e-5)
+
+
+def test_the_fluid_force_is_relative_to_the_flow():
+    """A swimmer moving with a uniform flow (q_dot = u) feels no fluid force: the thrust of a tethered
+    swimmer in a flow is taken against the flow, as RFT's (physics.bar_joint.fluid_force)."""
+    raw = copy.deepcopy(CHEAP)
+    raw["flow"] = {"velocity_x": "100 um/s", "velocity_y": "-40 um/s"}
+    model = build_model(Bar2DCommandCase.model_validate(raw))
+    dynamics = Dynamics(model)
+    q = np.concatenate([[0.1, 0.2], 0.1 * np.sin(np.arange(model.bars))])
+    flow = model.flow.at(q, dynamics.lever, 0.0)
+    q_dot = np.zeros(model.bars + 2)
+    q_dot[:2] = flow.head
+    force = dynamics.hydrodynamics.fluid_force(q, q_dot, dynamics.body_flow(flow))
+    scale = np.abs(dynamics.hydrodynamics.resistance(q)).max() * np.abs(flow.head).max()
+    assert np.abs(force).max() < 1e-12 * scale  # round-off of the 3B-long products
 
 
 def test_a_sweep_over_an_sbt3d_case(tmp_path, app):
