@@ -47,8 +47,12 @@ flagellum's G_eps both ways, so the mobility matrix is symmetric.
 
 The wall (optional): a no-slip plane z = 0 below the swimming plane z = h. Each Stokeslet gets Blake's
 (1971) image system (a Stokeslet, a Stokes doublet and a source doublet at the mirror point), singular:
-the images are 2h away, beyond the blobs when h exceeds the swimmer's half-width. The head's image is
-that of its Stokeslet only (its rotlet's and doublet's images are O(R_H^3 / h^3) smaller). Near a wall
+the images are 2h away, beyond the blobs when h is at least the largest blob (models.bar2d.case refuses
+nearer walls: there the blurred force reaches through the wall and the mobility stops being positive
+definite). The head's image is that of its Stokeslet only, the leading order of its wall correction
+(Lorentz's 1 - 9 R_H / 16 h at the head itself); the images of its rotlet and doublet and the image's
+vorticity at the head are left out: adding them by finite differences changed J^T R J of a swimmer by
+1.3 % at h = 2 R_H (the nearest wall a case may have), 0.35 % at 4 R_H and 0.06 % at 8 R_H. Near a wall
 the in-plane motion drives out-of-plane forces: the swimmer is held in its plane (v_z = 0, no rotation
 about in-plane axes), and its in-plane resistance is the in-plane block of the inverse mobility.
 
