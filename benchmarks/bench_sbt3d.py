@@ -76,9 +76,9 @@ def main() -> None:
             model = build_model(case_with(bars))
             matrix, solve, total, unknowns = per_evaluation(bars)
             print(f"{bars:>4} {model.hydrodynamics.quadrature:>9} {unknowns:>8} {matrix:>8.3f} {solve:>8.3f} {total:>8.3f}")
-        wall = {"model": "sbt3d", "wall_distance": "40 um"}
+        wall = {"model": "sbt3d", "wall_distance": "50 um"}
         matrix, solve, total, unknowns = per_evaluation(40, wall)
-        print(f"  40 with a wall 40 um below: {unknowns} unknowns, {matrix:.3f} + {solve:.3f} = {total:.3f} ms")
+        print(f"  40 with a wall 50 um below: {unknowns} unknowns, {matrix:.3f} + {solve:.3f} = {total:.3f} ms")
         print("one integration, 25 periods, N = 40, head force given (no amplitude solve):")
         for label, drag in (("sbt3d nonlocal", None), ("sbt3d local", {"model": "sbt3d", "interaction": "local"}),
                             ("crft K = 3.2", {"model": "crft", "K": 3.2})):

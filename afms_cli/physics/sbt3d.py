@@ -70,7 +70,8 @@ import functools
 import math
 
 import numpy as np
-from scipy.linalg import cholesky, solve_triangular
+from scipy.linalg import solve_triangular
+from scipy.linalg.lapack import dpotrf
 
 #: 1 / (8 pi), the 3D Stokeslet's factor (mu = 1).
 INV_8PI = 1.0 / (8.0 * math.pi)
@@ -278,7 +279,9 @@ def mobility_matrix(centres: np.ndarray, tangents: np.ndarray, half_length: floa
     points = centres[:, None, :] + (half_length * xi)[None, :, None] * tangents[:, None, :]  # (N, m, 3)
     P = points.reshape(-1, 3)
     blob2 = np.repeat(blobs**2, quadrature)
-    pair2 = 0.5 * (blob2[:, None] + blob2[None, :])
+    pair2 = _scratch(workspace, "pair2", (blob2.size, blob2.size))
+    np.add(blob2[:, None], blob2[None, :], out=pair2)
+    pair2 *= 0.5
     dims = 3 if wall else 2
     if wall:
         G = regularized_stokeslet(P[:, None, :] - P[None, :, :], pair2) + blake_image(P[:, None, :], P[None, :, :])
@@ -323,7 +326,7 @@ def mobility_matrix(centres: np.ndarray, tangents: np.ndarray, half_length: floa
             M[head_index, bar_index] = cross
             M[bar_index, head_index] = cross.T
             M[head_index, head_index] = head_self
-    return 0.5 * (M + M.T)
+    return M  # symmetric: V^T G V, and each coupling written both ways
 
 
 def _unknown_index(bars: int, has_head: bool, wall: bool) -> dict:
@@ -351,19 +354,20 @@ def _add_local(bar_block: np.ndarray, tangents, normals, half_length, local, wal
     lam_t, lam_n, lam_z = (np.asarray(c, float) for c in local)
     bars = tangents.shape[0]
     modes = 5 if wall else 3
-    block = bar_block.reshape(bars, modes, bars, modes)  # a view
+    if not bar_block.flags.c_contiguous:
+        raise ValueError("_add_local needs a C-contiguous bar block")
+    step = bar_block.itemsize
+    diagonal = np.lib.stride_tricks.as_strided(  # bar i's own (modes x modes) block, a writable view
+        bar_block, shape=(bars, modes, modes), strides=((bars * modes + 1) * modes * step, bars * modes * step, step))
     t2, n2 = tangents[:, :2], normals[:, :2]
     uniform = INV_8PI / (2.0 * half_length)  # int (1 / 2l)^2 ds
     moment = INV_8PI * 1.5 / half_length**3  # int (3 s / 2 l^3)^2 ds
-    i = np.arange(bars)
     Lam = lam_t[:, None, None] * t2[:, :, None] * t2[:, None, :] + lam_n[:, None, None] * n2[:, :, None] * n2[:, None, :]
-    for a in range(2):
-        for b in range(2):
-            block[i, a, i, b] += uniform * Lam[:, a, b]
-    block[i, 2, i, 2] += moment * lam_n
+    diagonal[:, :2, :2] += uniform * Lam
+    diagonal[:, 2, 2] += moment * lam_n
     if wall:
-        block[i, 3, i, 3] += uniform * lam_z
-        block[i, 4, i, 4] += moment * lam_z
+        diagonal[:, 3, 3] += uniform * lam_z
+        diagonal[:, 4, 4] += moment * lam_z
 
 
 def _head_rows(centre, radius, points, blob2, wall) -> np.ndarray:
@@ -434,10 +438,18 @@ def in_plane_factor(M: np.ndarray, in_plane: int) -> np.ndarray:
     held at zero. Raises numpy.linalg.LinAlgError if M is not positive definite.
     """
     if M.shape[0] > in_plane:
-        outer = cholesky(M[in_plane:, in_plane:], lower=True, check_finite=False)
+        outer = _cholesky_lower(M[in_plane:, in_plane:])
         coupling = solve_triangular(outer, M[in_plane:, :in_plane], lower=True, check_finite=False)
         M = M[:in_plane, :in_plane] - coupling.T @ coupling
-    return cholesky(M[:in_plane, :in_plane], lower=True, check_finite=False)
+    return _cholesky_lower(M[:in_plane, :in_plane])
+
+
+def _cholesky_lower(matrix: np.ndarray) -> np.ndarray:
+    """LAPACK's dpotrf on the lower triangle (the upper one is zeroed), without scipy's wrapper checks."""
+    factor, info = dpotrf(matrix, lower=1, clean=1, overwrite_a=0)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"the mobility matrix is not positive definite (dpotrf info {info})")
+    return factor
 
 
 def resistance_from_mobility(M: np.ndarray, in_plane: int) -> np.ndarray:

@@ -647,10 +647,11 @@ class Bar2DCase(RederivesMaterial, Section):
             blob = float(resolution.blobs.max())
             bound = max(blob, 2.0 * head.radius)
             if drag.wall_distance < bound:
+                head_part = (f" and twice the head radius ({2e6 * head.radius:.3g} um; nearer, the head's first-reflection "
+                             "wall correction fails)") if head.radius > 0 else ""
                 raise ValueError(
                     f"drag.wall_distance ({drag.wall_distance * 1e6:.3g} um) must be at least {bound * 1e6:.3g} um: the "
-                    f"line's blob ({blob * 1e6:.3g} um; nearer, its smoothed force reaches through the wall) and twice the "
-                    f"head radius ({2e6 * head.radius:.3g} um; nearer, the head's first-reflection wall correction fails)")
+                    f"line's blob ({blob * 1e6:.3g} um; nearer, its smoothed force reaches through the wall){head_part}")
         bar = flagellum.length / self.numerics.bars
         if resolution.quadrature > SBT3D_MAX_QUADRATURE:
             raise ValueError(f"drag.points_per_blob: the smallest blob ({resolution.blobs.min() * 1e6:.3g} um) needs "
