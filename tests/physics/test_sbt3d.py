@@ -115,8 +115,8 @@ def spheroid_errors(aspect: float, bars: int, quadrature: int = 4, split: float 
 
 def test_prolate_spheroids_at_the_order_slender_body_theory_claims():
     """Aspect ratios 10 and 20, extrapolated in the bars (first order: 2 e(320) - e(160)): errors within
-    0.5 / 0.7 / 1.7 % at 10 (measured 0.43 / 0.58 / 1.49 %) and falling like (b/a)^p with p >= 1.5 from 10 to
-    20 (measured p = 1.9 / 1.8 / 1.7): slender-body theory's O((b/a)^2) up to logs."""
+    0.5 / 0.7 / 1.7 % at 10 (measured 0.42 / 0.58 / 1.49 %) and falling like (b/a)^p with p >= 1.5 from 10 to
+    20 (measured p = 1.8 / 1.8 / 1.7): slender-body theory's O((b/a)^2) up to logs."""
     def extrapolated(aspect):
         coarse, fine = np.array(spheroid_errors(aspect, 160)), np.array(spheroid_errors(aspect, 320))
         return 2 * fine - coarse
