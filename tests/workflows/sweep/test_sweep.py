@@ -123,7 +123,13 @@ def afms_process(path: Path, runs: Path, *extra: str) -> subprocess.Popen:
 
 
 def stored_chunks(runs: Path) -> int:
-    return sum(len(list(partial.glob("chunk-*.parquet"))) for partial in (runs / "sweep").glob(".partial-*"))
+    """Chunks stored so far under runs/sweep's partial folders, read while a sweep may be renaming one."""
+    for _ in range(50):
+        try:
+            return sum(len(list(partial.glob("chunk-*.parquet"))) for partial in (runs / "sweep").glob(".partial-*"))
+        except FileNotFoundError:  # a folder vanished between listing and reading it (the sweep finished it)
+            time.sleep(0.01)
+    raise RuntimeError("runs/sweep kept changing while being counted")
 
 
 def test_killed_five_times_then_resumed_gives_the_uninterrupted_table(tmp_path):
