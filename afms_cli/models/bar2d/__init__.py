@@ -1,5 +1,6 @@
-"""afms bar2d: the 2D bar-joint swimmer with corrected RFT (Chapter 4.3-4.5, Appendices B and C), or in
-2D Stokes flow (drag model stokes2d, afms's own version of the Sec 4.2 FSI).
+"""afms bar2d: the 2D bar-joint swimmer with corrected RFT (Chapter 4.3-4.5, Appendices B and C), in
+2D Stokes flow (drag model stokes2d, afms's own version of the Sec 4.2 FSI), or with 3D nonlocal
+slender-body hydrodynamics (drag model sbt3d).
 
 The folder, in the order a solve goes through it:
 
@@ -10,7 +11,9 @@ The folder, in the order a solve goes through it:
   bending_modulus, formula_regressor, sperm_number).
 - hydrodynamics.py: drag model stokes2d, the whole outline in 2D Stokes flow (Stokes2DSpec,
   stokes2d_spec, factorised_walls, Stokes2D: the resistance matrix of the outline, its wall kernel,
-  the flow fields; one_blas_thread).
+  the flow fields; one_blas_thread; body_map, shared with sbt3d).
+- slender.py: drag model sbt3d, the 3D slender-body line and sphere head (SBT3DSpec, sbt3d_spec,
+  line_resolution, sbt3d_summary, SBT3D: the bodies' resistance from the inverse mobility).
 - dynamics.py: the equations of motion (Dynamics: right-hand side, analytic Jacobian, prescribed root
   motion, the extra_head_torque hook; solve_spd).
 - integrate.py: the time integration from rest (integrate -> Integration; LSODA with a BDF retry, or
@@ -30,5 +33,5 @@ Public face: the registry names case:Bar2DCommandCase, solve:solve_point, plot:p
 describe:describe; the workflows (steer, fitk, compare-exp) use Bar2DCase, build_model, Model, FlowField,
 Dynamics, solve_spd, integrate, Integration, measure, solve_amplitude, force_amplitude, validity,
 case_label, bar_sections and bending_modulus from their modules. The kernels are in afms_cli.physics
-(bar_joint, bar_joint_full, crft, signals, stokes2d, outline2d). Nothing is imported here: a cached answer imports case.py only.
+(bar_joint, bar_joint_full, crft, signals, stokes2d, outline2d, sbt3d, sections). Nothing is imported here: a cached answer imports case.py only.
 """
