@@ -67,3 +67,23 @@ def write_yaml(folder: Path, data, name: str = "case.yaml") -> Path:
     path = Path(folder) / name
     path.write_text(data if isinstance(data, str) else yaml.safe_dump(data, sort_keys=False))
     return path
+
+
+def magnet_turn(swimmer: dict, runs_root: Path, force: str, moment: str, extra: dict | None = None) -> list[float]:
+    """afms steer of `swimmer` for 2 periods, the head force along 90 deg and a magnet's field along 60 deg,
+    without the field and at 5 mT: the final body angles (deg). Each run is checked finite and moving."""
+    import math
+
+    from afms_cli import api
+
+    angles = []
+    for strength in ("0 mT", "5 mT"):
+        spec = {"swimmer": swimmer, "periods": 2, "magnet": {"moment": moment}, **(extra or {}),
+                "schedule": [{"actuator": "acoustic_force", "periods": [0, 2], "value": force},
+                             {"actuator": "acoustic_angle", "periods": [0, 2], "value": "90 deg"},
+                             {"actuator": "field_angle", "periods": [0, 2], "value": "60 deg"},
+                             {"actuator": "field_strength", "periods": [0, 2], "value": strength}]}
+        result = api.steer(spec, runs_root=Path(runs_root) / strength.replace(" ", "")).result
+        assert result["displacement_um"] > 0 and math.isfinite(result["final_body_angle_deg"])
+        angles.append(result["final_body_angle_deg"])
+    return angles

@@ -172,6 +172,19 @@ def body_map(q: np.ndarray, lever: np.ndarray, has_head: bool) -> np.ndarray:
     return rows
 
 
+def net_fluid_force(resistance: np.ndarray, J: np.ndarray, q_dot: np.ndarray, body_flow: np.ndarray | None) -> np.ndarray:
+    """The fluid's total force on the bodies, shape (2,): -(R (J q_dot - u_bodies)) summed over the bodies.
+
+    resistance : (3B, 3B); J : (3B, N+2) (body_map); body_flow : (3B,) the flow as the bodies' rigid motions
+    (Dynamics.body_flow), or None. Shared by the drag models stokes2d and sbt3d.
+    """
+    motion = J @ q_dot
+    if body_flow is not None:
+        motion = motion - body_flow
+    wrench = -(resistance @ motion).reshape(-1, 3)
+    return wrench[:, :2].sum(axis=0)
+
+
 @dataclass
 class Counters:
     """Work of one integration: resistance evaluations and reuses, wall-kernel builds, seconds per part."""
@@ -329,11 +342,7 @@ class Stokes2D:
 
         body_flow : the background flow as the bodies' rigid motions (Dynamics.body_flow), or None.
         """
-        motion = self.body_map(q) @ q_dot
-        if body_flow is not None:
-            motion = motion - body_flow
-        wrench = -(self.resistance(q) @ motion).reshape(-1, 3)
-        return wrench[:, :2].sum(axis=0)
+        return net_fluid_force(self.resistance(q), self.body_map(q), q_dot, body_flow)
 
     def flow_field(self, q: np.ndarray, q_dot: np.ndarray, targets: np.ndarray):
         """The fluid's velocity and pressure at targets (T, 2) for state q moving at q_dot, solver units.

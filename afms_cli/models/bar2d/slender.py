@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from afms_cli.errors import SolverError
-from afms_cli.models.bar2d.hydrodynamics import body_map
+from afms_cli.models.bar2d.hydrodynamics import body_map, net_fluid_force
 from afms_cli.physics import bar_joint, sbt3d, sections
 from afms_cli.physics.drag import rft_drag_coefficients
 
@@ -261,8 +261,4 @@ class SBT3D:
 
         body_flow : the background flow as the bodies' rigid motions (Dynamics.body_flow), or None.
         """
-        motion = self.body_map(q) @ q_dot
-        if body_flow is not None:
-            motion = motion - body_flow
-        wrench = -(self.resistance(q) @ motion).reshape(-1, 3)
-        return wrench[:, :2].sum(axis=0)
+        return net_fluid_force(self.resistance(q), self.body_map(q), q_dot, body_flow)

@@ -18,7 +18,7 @@ from afms_cli.models.bar2d.integrate import integrate
 from afms_cli.models.bar2d.measure import measure
 from afms_cli.models.bar2d.model import build_model
 from afms_cli.physics import bar_joint
-from tests.helpers import assert_refused, invoke
+from tests.helpers import assert_refused, invoke, magnet_turn
 from tests.helpers import write_yaml as write
 
 #: A cheap sbt3d swimmer: the Sec 3.9 (Kaynak) swimmer's shape, circular and tapered, a sphere head,
@@ -196,21 +196,9 @@ def test_bad_sbt3d_input_is_one_line_exit_2_and_nothing_written(tmp_path, app, l
 def test_afms_steer_takes_an_sbt3d_swimmer_with_its_magnet_and_acoustic_fluid(tmp_path):
     """afms steer runs an sbt3d swimmer unchanged: its magnet torque through Dynamics' hook and the fluid's
     acoustic oscillation through the bodies' drag (J^T R u); the field's torque turns it."""
-    from afms_cli import api
-
     swimmer = copy.deepcopy(CHEAP)
     swimmer["numerics"] = {"bars": 8, "velocity_periods": 1, "rtol": 1e-5}
-    headings = []
-    for strength in ("0 mT", "5 mT"):
-        result = api.steer({"swimmer": swimmer, "periods": 2, "magnet": {"moment": "2e-7 A*m^2"},
-                            "acoustic_fluid": {"amplitude": "5 um"},
-                            "schedule": [{"actuator": "acoustic_force", "periods": [0, 2], "value": "2 mN"},
-                                         {"actuator": "acoustic_angle", "periods": [0, 2], "value": "90 deg"},
-                                         {"actuator": "field_angle", "periods": [0, 2], "value": "60 deg"},
-                                         {"actuator": "field_strength", "periods": [0, 2], "value": strength}]},
-                           runs_root=tmp_path / strength.replace(" ", "")).result
-        assert result["displacement_um"] > 0 and np.isfinite(result["final_body_angle_deg"])
-        headings.append(result["final_body_angle_deg"])
+    headings = magnet_turn(swimmer, tmp_path, "2 mN", "2e-7 A*m^2", {"acoustic_fluid": {"amplitude": "5 um"}})
     assert abs(headings[1] - headings[0]) > 0.1  # degrees; the field's torque turns the body
 
 

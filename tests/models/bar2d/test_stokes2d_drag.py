@@ -14,7 +14,7 @@ from afms_cli.models.bar2d.case import Bar2DCommandCase
 from afms_cli.models.bar2d.hydrodynamics import Stokes2D, stokes2d_spec
 from afms_cli.models.bar2d.model import build_model
 from afms_cli.physics import bar_joint
-from tests.helpers import SEED, assert_refused, invoke
+from tests.helpers import SEED, assert_refused, invoke, magnet_turn
 from tests.helpers import write_yaml as write
 
 #: A cheap stokes2d swimmer: 8 bars, 4 um outline spacing (about 110 points), 2 periods, a small field grid.
@@ -232,20 +232,9 @@ def test_a_series_that_changes_the_number_of_bars_keeps_every_point_s_bar_angles
 def test_afms_steer_takes_a_stokes2d_swimmer_with_its_magnet(tmp_path):
     """afms steer runs a stokes2d swimmer unchanged (its magnet torque through Dynamics' hook): finite and
     moving, and the torque turns it (the final heading differs from a run without the field)."""
-    from afms_cli import api
-
     swimmer = copy.deepcopy(CHEAP)
     swimmer.pop("outputs")
     swimmer["head"] = {"shape": "cylinder", "radius": "20 um"}
     swimmer["numerics"] = {"bars": 8, "velocity_periods": 1, "rtol": 1e-5}
-    headings = []
-    for strength in ("0 mT", "5 mT"):
-        result = api.steer({"swimmer": swimmer, "periods": 2, "magnet": {"moment": "2e-9 A*m^2"},
-                            "schedule": [{"actuator": "acoustic_force", "periods": [0, 2], "value": "4 uN"},
-                                         {"actuator": "acoustic_angle", "periods": [0, 2], "value": "90 deg"},
-                                         {"actuator": "field_angle", "periods": [0, 2], "value": "60 deg"},
-                                         {"actuator": "field_strength", "periods": [0, 2], "value": strength}]},
-                           runs_root=tmp_path / strength.replace(" ", "")).result
-        assert result["displacement_um"] > 0 and np.isfinite(result["final_body_angle_deg"])
-        headings.append(result["final_body_angle_deg"])
+    headings = magnet_turn(swimmer, tmp_path, "4 uN", "2e-9 A*m^2")
     assert abs(headings[1] - headings[0]) > 0.1  # degrees; the field's torque turns the body
