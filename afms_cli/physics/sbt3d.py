@@ -453,13 +453,11 @@ def _cholesky_lower(matrix: np.ndarray) -> np.ndarray:
 
 
 def resistance_from_mobility(M: np.ndarray, in_plane: int) -> np.ndarray:
-    """The in-plane resistance: the leading (in_plane x in_plane) block of M^-1 (Cholesky), symmetrised.
+    """The in-plane resistance: the leading (in_plane x in_plane) block of M^-1, symmetric by construction.
 
     Raises numpy.linalg.LinAlgError if M is not positive definite.
     """
-    C = in_plane_factor(M, in_plane)
-    inverse = solve_triangular(C, np.eye(in_plane), lower=True, check_finite=False)
-    return inverse.T @ inverse
+    return projected_resistance(in_plane_factor(M, in_plane), np.eye(in_plane))
 
 
 def projected_resistance(factor: np.ndarray, J: np.ndarray) -> np.ndarray:

@@ -90,6 +90,11 @@ class Bar2DFlagellum(Section):
     bending_stiffness: BendingStiffness | None = Field(
         None, title="E I at the root, instead of material.youngs_modulus; along a taper B(s) = B I(s) / I(0)")
 
+    @property
+    def largest_side(self) -> float:
+        """The section's largest dimension, m: the diameter, or max(W_y, W_z) (sbt3d's slenderness)."""
+        return max(self.width, self.depth or 0.0)
+
     @model_validator(mode="after")
     def _section(self):
         if self.section == "rectangular" and self.depth is None:
@@ -626,7 +631,7 @@ class Bar2DCase(RederivesMaterial, Section):
             raise ValueError("drag model sbt3d: a 3D head is a sphere; give head.shape sphere (or none)")
         if self.numerics.formulation != "reduced":
             raise ValueError("drag model sbt3d runs with numerics.formulation reduced")
-        largest = max(flagellum.width, flagellum.depth or 0.0)
+        largest = flagellum.largest_side
         if largest > SBT3D_SLENDERNESS_LIMIT * flagellum.length:
             raise ValueError(f"drag model sbt3d: the section's largest side ({largest * 1e6:.3g} um) is "
                              f"{largest / flagellum.length:.3g} of the length; the slender-body line needs at most "

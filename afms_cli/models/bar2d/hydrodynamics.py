@@ -135,8 +135,8 @@ def factorised_walls(spec: Stokes2DSpec) -> stokes2d.ExtrapolatedWalls | None:
     return stokes2d.ExtrapolatedWalls(at(1.0), at(RICHARDSON_RATIO) if spec.richardson else None)
 
 
-def one_blas_thread(spec: Stokes2DSpec | None):
-    """A context holding BLAS to one thread for stokes2d work (nothing for other drag models).
+def one_blas_thread(spec):
+    """A context holding BLAS to one thread for stokes2d and sbt3d work (any spec; nothing for None).
 
     Its dense solves are a few hundred unknowns, where OpenBLAS's threads cost more than they give: a
     424-unknown Cholesky took 83 ms threaded against 1.9 ms on one thread with both cores busy (measured,

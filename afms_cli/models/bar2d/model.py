@@ -287,7 +287,7 @@ def build_model(case: Bar2DCase) -> Model:
         modulus, material_viscosity = modulus * plane_strain, material_viscosity * plane_strain
         c_H, c_HR, reynolds = 0.0, 0.0, None
     if case.drag.model == "sbt3d":  # the 3D line's and sphere's resistance (models.bar2d.slender)
-        hydrodynamics = sbt3d_spec(case, l, widths)
+        hydrodynamics = sbt3d_spec(case, l)
         c_H, c_HR, reynolds = 0.0, 0.0, None
     chain = bar_joint.BarChain(
         half_length=1.0, head_radius=case.head.radius / l,

@@ -36,7 +36,7 @@ import numpy as np
 
 from afms_cli.errors import SolverError
 from afms_cli.models.bar2d.hydrodynamics import body_map, net_fluid_force
-from afms_cli.physics import bar_joint, sbt3d, sections
+from afms_cli.physics import bar_joint, crft, sbt3d, sections
 from afms_cli.physics.drag import rft_drag_coefficients
 
 
@@ -80,18 +80,12 @@ class SBT3DSpec:
 
 
 def equivalent_radii(case, widths: np.ndarray) -> np.ndarray:
-    """Each bar's (a_t, a_n, a_z), m, shape (N, 3): d/2 for a circle, physics.sections for a rectangle."""
+    """Each bar's (a_t, a_n, a_z), m, shape (N, 3): d/2 for a circle, physics.sections for a rectangle
+    (memoised there, so a uniform flagellum solves its section once)."""
     flagellum = case.flagellum
     if flagellum.section == "circular":
         return np.repeat(0.5 * widths[:, None], 3, axis=1)
-    out = np.empty((widths.size, 3))
-    cache: dict[float, tuple] = {}
-    for i, width in enumerate(widths):
-        key = float(width)
-        if key not in cache:
-            cache[key] = sections.equivalent_radii(key, flagellum.depth)
-        out[i] = cache[key]
-    return out
+    return np.array([sections.equivalent_radii(float(width), flagellum.depth) for width in widths])
 
 
 #: Slack below an integer before quadrature_points rounds up (its ratio comes from exp and log).
@@ -116,8 +110,6 @@ class LineResolution:
 
 def line_resolution(case) -> LineResolution:
     """The line's resolution for a case (its bars' proximal widths, Eq 4.39, as every bar2d model)."""
-    from afms_cli.physics import crft
-
     flagellum, bars = case.flagellum, case.numerics.bars
     widths = crft.bar_widths(flagellum.width, flagellum.taper, flagellum.taper_power, bars)
     radii = equivalent_radii(case, np.asarray(widths, float))
@@ -127,19 +119,18 @@ def line_resolution(case) -> LineResolution:
                           quadrature_points(blobs, half_length, case.drag.points_per_blob))
 
 
-def sbt3d_spec(case, length_unit: float, widths: np.ndarray) -> SBT3DSpec:
-    """The case's sbt3d drag in solver units (length_unit = l, m; widths: the bars' W_y,i, m)."""
+def sbt3d_spec(case, length_unit: float) -> SBT3DSpec:
+    """The case's sbt3d drag in solver units (length_unit = l, m), from its line_resolution."""
     drag, flagellum = case.drag, case.flagellum
     l = length_unit
-    radii = equivalent_radii(case, widths) / l
-    blobs = sbt3d.blob_size(radii[:, 0], radii[:, 1], radii[:, 2])
+    line = line_resolution(case)
+    radii, blobs = line.radii / l, line.blobs / l
     local = np.array(sbt3d.local_coefficients(blobs, radii[:, 0], radii[:, 1], radii[:, 2]))
     mu = case.fluid.viscosity
-    c_par, _ = rft_drag_coefficients(mu, flagellum.length, 2.0 * radii[:, 0] * l)  # Eq 3.21, d = 2 a_t
-    _, c_perp = rft_drag_coefficients(mu, flagellum.length, 2.0 * radii[:, 1] * l)  # Eq 3.20, d = 2 a_n
+    c_par, _ = rft_drag_coefficients(mu, flagellum.length, 2.0 * line.radii[:, 0])  # Eq 3.21, d = 2 a_t
+    _, c_perp = rft_drag_coefficients(mu, flagellum.length, 2.0 * line.radii[:, 1])  # Eq 3.20, d = 2 a_n
     return SBT3DSpec(
-        radii=radii, blobs=blobs, local=local,
-        quadrature=quadrature_points(blobs, 1.0, drag.points_per_blob),
+        radii=radii, blobs=blobs, local=local, quadrature=line.quadrature,
         head_radius=case.head.radius / l,
         height=None if drag.wall_distance is None else drag.wall_distance / l,
         interaction=drag.interaction, c_par=np.asarray(c_par) / mu, c_perp=np.asarray(c_perp) / mu,

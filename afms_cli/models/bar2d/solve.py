@@ -74,12 +74,12 @@ def solve_point(case: Bar2DCase, progress: Callable[[str], None] = lambda messag
     SolverError
         If the integration fails or blows up (naming the time, the period and the case).
     """
-    with naming_the_case("bar2d", case_label(case), case), _stokes2d_threads(case):
+    with naming_the_case("bar2d", case_label(case), case), _blas_threads(case):
         return _solve_point(case, progress)
 
 
-def _stokes2d_threads(case: Bar2DCase):
-    """One BLAS thread for the whole of a stokes2d solve (its fields and checks too): one_blas_thread."""
+def _blas_threads(case: Bar2DCase):
+    """One BLAS thread for the whole of a stokes2d or sbt3d solve (their fields and checks too): one_blas_thread."""
     return one_blas_thread(case.drag if case.drag.model in ("stokes2d", "sbt3d") else None)
 
 

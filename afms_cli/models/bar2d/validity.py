@@ -59,7 +59,7 @@ def validity(case: Bar2DCase, model: Model, run: Integration, motion: Motion) ->
                                         "(plane strain, E W_y^3 / (12 (1 - nu^2)) per depth) it is drawn as"))
     sbt3d = case.drag.model == "sbt3d"
     if sbt3d:  # the 3D line's own bound, on the section's largest dimension (models.bar2d.case)
-        largest_side = max(fl.width, fl.depth or 0.0) / fl.length
+        largest_side = fl.largest_side / fl.length
         if largest_side > SBT3D_ACCURATE * (1 + BOUND_SLACK):
             error = SBT3D_ERROR_FACTOR * largest_side**2
             warnings.append(ValidityWarning("sbt3d_slenderness", f"the section's largest side / L = {largest_side:.3g} "
