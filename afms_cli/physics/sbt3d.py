@@ -309,7 +309,7 @@ def mobility_matrix(centres: np.ndarray, tangents: np.ndarray, half_length: floa
         head_index = slice(0, head_modes)
         bar_index = slice(head_modes, n)
     else:
-        index = _unknown_index(bars, has_head, wall)
+        index = _wall_unknown_index(bars, has_head)
         bar_index = index["bars"].ravel()
         head_index = index.get("head")
         M[np.ix_(bar_index, bar_index)] = bar_block
@@ -329,22 +329,16 @@ def mobility_matrix(centres: np.ndarray, tangents: np.ndarray, half_length: floa
     return M  # symmetric: V^T G V, and each coupling written both ways
 
 
-def _unknown_index(bars: int, has_head: bool, wall: bool) -> dict:
-    """Positions of the unknowns in M (in-plane first; mobility_matrix's docstring)."""
+def _wall_unknown_index(bars: int, has_head: bool) -> dict:
+    """Positions of the unknowns in M with a wall (in-plane first; mobility_matrix's docstring). Without a
+    wall they are in order: the head's 3, then each bar's (x, y, theta)."""
     h = 1 if has_head else 0
     bar_plane = 3 * h + np.arange(3 * bars).reshape(bars, 3)
-    index = {}
-    if not wall:
-        index["bars"] = bar_plane
-        if has_head:
-            index["head"] = np.arange(3)
-        return index
     start = 3 * (bars + h)
-    head_extra = start + np.arange(3) if has_head else np.array([], int)
     bar_extra = start + 3 * h + np.arange(2 * bars).reshape(bars, 2)
-    index["bars"] = np.concatenate([bar_plane, bar_extra], axis=1)  # modes x, y, theta, z, moment_z
+    index = {"bars": np.concatenate([bar_plane, bar_extra], axis=1)}  # modes x, y, theta, z, moment_z
     if has_head:  # F_x, F_y, T_z, F_z, T_x, T_y -> the head's order in _head_rows
-        index["head"] = np.concatenate([np.arange(3), head_extra])
+        index["head"] = np.concatenate([np.arange(3), start + np.arange(3)])
     return index
 
 
