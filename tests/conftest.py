@@ -31,3 +31,9 @@ def initial_case():
 @pytest.fixture
 def sec39_case():
     return copy.deepcopy(SEC39_SWIMMER)
+
+
+@pytest.fixture(scope="module")
+def runs_root(tmp_path_factory):
+    """A run store shared by one module's tests (the reproduction pins reuse each other's runs)."""
+    return tmp_path_factory.mktemp("runs")

@@ -15,11 +15,6 @@ from tests.helpers import CONFIGS
 pytestmark = pytest.mark.slow
 
 
-@pytest.fixture(scope="module")
-def runs_root(tmp_path_factory):
-    return tmp_path_factory.mktemp("runs")
-
-
 def test_table_3_3_initial_three_resonances(runs_root):
     result = api.beam1d(CONFIGS / "table3-3-initial.yaml", runs_root=runs_root).result
     assert [p["mode"] for p in result["peaks"]] == [5, 6, 7]

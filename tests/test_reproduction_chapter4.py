@@ -11,11 +11,6 @@ from afms_cli import api
 from tests.helpers import CONFIGS
 
 
-@pytest.fixture(scope="module")
-def runs_root(tmp_path_factory):
-    return tmp_path_factory.mktemp("runs")
-
-
 def test_fig_4_2_uniform_headless_at_K_3p2(runs_root):
     points = {p["series"]: p for p in api.bar2d(CONFIGS / "fig4-2.yaml", runs_root=runs_root).result["points"]}
     thesis_convention = points["I = W_y W_z^3/12 (thesis K)"]

@@ -12,11 +12,6 @@ from afms_cli import api
 from tests.helpers import CONFIGS
 
 
-@pytest.fixture(scope="module")
-def runs_root(tmp_path_factory):
-    return tmp_path_factory.mktemp("runs")
-
-
 @pytest.mark.slow
 def test_sec_4_2_uniform_headless_in_3d(runs_root):
     result = api.bar2d(CONFIGS / "sbt3d" / "sec4-2-uniform.yaml", runs_root=runs_root).result
