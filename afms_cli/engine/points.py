@@ -30,6 +30,7 @@ def solve_points(loaded, context: RunContext) -> Outcome:
     """Every point solved by the model's solve_point; SolverError naming the point that failed."""
     entry: ModelCommand = context.command
     solve_point = entry.resolve("solve_point")
+    cases = prepared_cases(entry, [point.case for point in loaded.points], context)
     results = []
     many = len(loaded.points) > 1
     point_progress = quiet if many or context.detail is None else context.detail  # one bar, not a line per point
@@ -37,7 +38,7 @@ def solve_points(loaded, context: RunContext) -> Outcome:
                               enabled=many and context.progress is not quiet):
         label = point_label(point, loaded.scan_parameter)
         try:
-            results.append(solve_point(point.case, point_progress))
+            results.append(solve_point(cases[len(results)], point_progress))
         except SolverError as error:
             raise SolverError(f"{error} at {label}" if label else str(error)) from error
         except AfmsError:
@@ -49,6 +50,27 @@ def solve_points(loaded, context: RunContext) -> Outcome:
     tables = assemble_tables(loaded, results, entry.best_point_tables, result.get("best_point"))
     warnings = merge_warnings(warning.as_dict() for point in results for warning in point.warnings)
     return Outcome(result=result, tables=tables, warnings=warnings)
+
+
+def prepared_cases(entry: ModelCommand, cases: list, context: RunContext) -> list:
+    """The cases after the model's `prepare` hook (what must be computed first, e.g. a calibrated K), or as given.
+
+    Parameters
+    ----------
+    entry : ModelCommand
+    cases : list of validated cases
+    context : RunContext
+        Its store's root, its options (jobs, backend, scheduler: one worker when the command has none) and
+        progress.
+    """
+    if entry.prepare is None:
+        return list(cases)
+    from afms_cli.engine.parallel import Execution
+
+    options = context.options
+    execution = Execution(jobs=options.get("jobs", 1), backend=options.get("backend", "loky"),
+                          scheduler=options.get("scheduler"))
+    return entry.resolve("prepare")(cases, context.store.root, execution, context.progress)
 
 
 def describe_points(result: dict, entry: ModelCommand) -> list[str]:

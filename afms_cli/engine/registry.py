@@ -132,6 +132,10 @@ class ModelCommand(Command):
         'module:function' pair evaluating many points of one base case at once (used by sweeps):
         plan_block(base_case, probe_columns) -> plan or None (None: this sweep goes point by point);
         solve_block(plan, columns) -> (results, errors, warnings).
+    prepare : str or None
+        'module:function' (cases, runs_root, execution, progress) -> cases: what must be computed, and cached in
+        the run store, before a case can be solved (bar2d: a K calibrated against a reference model,
+        `K: {from: stokes2d}`). Every command that solves this model's cases calls it first.
     """
 
     load_input: str = "afms_cli.engine.points:load_points"
@@ -150,6 +154,7 @@ class ModelCommand(Command):
     ignored_sections: tuple[str, ...] = ()
     plan_block: str | None = None
     solve_block: str | None = None
+    prepare: str | None = None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -196,13 +201,15 @@ COMMANDS: dict[str, Command] = {
                          "body_angle_deg", "Sp", "omega_ns", "periods", "nfev", "njev", "bars", "period_spread", "beta"),
             shown_keys=("V_ave_um_s", "V_x_um_s", "V_y_um_s", "heading_deg", "y0a_um", "F_a_N", "thrust_N", "Sp",
                         "omega_ns"),
-            velocity_key="V_ave_um_s", amplitude_key="y0a_um"),
+            velocity_key="V_ave_um_s", amplitude_key="y0a_um",
+            prepare="afms_cli.workflows.fitk.reference:calibrate_cases"),
         Workflow(
             name="fitk",
             summary="Calibrate the CRFT factor K against FSI results; K regressions (Chapter 4.6-4.7, Table 4-1).",
             input_help="Fit file (YAML).", load_input="afms_cli.workflows.fitk.run:load_input",
             compute="afms_cli.workflows.fitk.run:compute", plot="afms_cli.workflows.fitk.plot:plot_run",
-            describe="afms_cli.workflows.fitk.describe:describe", options=("jobs",), workers="the FSI rows",
+            describe="afms_cli.workflows.fitk.describe:describe", options=("jobs", "backend", "scheduler"),
+            workers="the FSI rows",
             kept_when_interrupted="the solves finished so far are kept"),
         Workflow(
             name="steer", summary="Acoustic and magneto-acoustic steering, closed-loop navigation (Sec 4.8).",

@@ -14,6 +14,7 @@ from afms_cli.errors import CaseError
 from afms_cli.inputs.files import read_yaml, referenced_file
 from afms_cli.inputs.paths import EXPANSION_KEYS
 from afms_cli.schema.k_formula import FORMULA_FILE_TAG
+from afms_cli.schema.k_source import is_model_reference
 from afms_cli.schema.master_curve import DERIVED_KEYS, MASTER_FILE_TAG, REFERENCE_KEYS
 
 
@@ -69,7 +70,11 @@ def pick_formula(reference: dict, folder: Path, where: str) -> dict:
 def resolve_k_formulas(raw: dict, folder: Path) -> dict:
     """A case mapping with `drag.K: {from: ...}` replaced by the formula it names (a copy if changed)."""
     drag = raw.get("drag")
+    if isinstance(drag, dict) and "K_source" in drag:
+        raise CaseError("drag.K_source: afms writes it when it calibrates K (K: {from: stokes2d}); remove it")
     if not isinstance(drag, dict) or not isinstance(drag.get("K"), dict) or "from" not in drag["K"]:
+        return raw
+    if is_model_reference(drag["K"]):  # {from: stokes2d}: calibrated when the case is run, not a file
         return raw
     resolved = copy.deepcopy(raw)
     resolved["drag"]["K"] = pick_formula(drag["K"], folder, "drag.K")

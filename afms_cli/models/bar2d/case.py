@@ -18,6 +18,7 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import Discriminator, Field, Tag, ValidationInfo, model_serializer, model_validator
 
 from afms_cli.schema.k_formula import KFormula
+from afms_cli.schema.k_source import KFromModel, is_model_reference, reference_case_data
 from afms_cli.schema.master_curve import MasterSource, RederivesMaterial, validated_with_master_values
 from afms_cli.schema.common import PrescribedHeadMotion
 from afms_cli.schema.section import Section
@@ -153,6 +154,23 @@ SBT3D_MAX_LINE_POINTS = 4000
 SBT3D_MAX_LINE_POINTS_WALL = 1500
 
 
+def _k_kind(value: Any) -> str:
+    """Which kind of drag.K a value is: a number, one per bar, a formula, or a reference model."""
+    if isinstance(value, KFromModel) or is_model_reference(value):
+        return "model"
+    if isinstance(value, (dict, KFormula)):
+        return "formula"
+    return "per_bar" if isinstance(value, list) else "number"
+
+
+#: drag.K: one value, one per bar, a Table 4-1 formula, or {from: stokes2d | sbt3d} (calibrated on demand).
+KValue = Annotated[
+    Union[Annotated[number(), Tag("number")], Annotated[list[number()], Tag("per_bar")],
+          Annotated[KFormula, Tag("formula")], Annotated[KFromModel, Tag("model")]],
+    Discriminator(_k_kind),
+]
+
+
 class Bar2DDrag(Section):
     """Drag of the swimmer: CRFT (Eq 4.12/4.20), classical RFT (Eq 3.20/3.21), given, or 2D Stokes flow.
 
@@ -162,8 +180,11 @@ class Bar2DDrag(Section):
 
     model: Literal["crft", "rft", "coefficients", "stokes2d", "sbt3d"] = Field(
         "crft", title="crft, rft, coefficients, stokes2d or sbt3d")
-    K: number() | list[number()] | KFormula | None = Field(
-        None, title="CRFT factor K: one value, one per bar, or a formula {from: formulas.yaml, name: ...} (Table 4-1)")
+    K: KValue | None = Field(
+        None, title="CRFT factor K: one value, one per bar, a formula {from: formulas.yaml, name: ...} (Table 4-1), "
+                    "or {from: stokes2d | sbt3d} (the K that reproduces that model for this case, computed once)")
+    K_source: dict[str, Any] | None = Field(
+        None, title="written by afms when it calibrates K: {from: stokes2d} (the reference and the velocity matched)")
     c_par: DragPerLength | list[DragPerLength] | None = Field(None, title="tangent drag per length (coefficients)")
     c_perp: DragPerLength | list[DragPerLength] | None = Field(None, title="normal drag per length (coefficients)")
     spacing: Length | None = Field(None, title="stokes2d: spacing h of the outline's points (default 2 um)")
@@ -190,8 +211,13 @@ class Bar2DDrag(Section):
     def _consistent(self):
         if self.model == "crft" and self.K is None:
             raise ValueError("model crft needs K (0 gives the RFT series; Sec 4.6 fits K)")
+        if self.model != "crft" and isinstance(self.K, KFromModel):
+            raise ValueError(f"K: {{from: {self.K.source}}} calibrates CRFT's K against {self.K.source}; this case's "
+                             f"drag is {self.model} itself, which has no K: use model crft, or remove K")
         if self.model != "crft" and self.K is not None:
             raise ValueError(f"K belongs to model crft, not {self.model}")
+        if self.K_source is not None and not isinstance(self.K, float):
+            raise ValueError("K_source describes a K afms calibrated (one value); remove it")
         given = self.c_par is not None, self.c_perp is not None
         if self.model == "coefficients" and not all(given):
             raise ValueError("model coefficients needs both c_par and c_perp")
@@ -224,6 +250,8 @@ class Bar2DDrag(Section):
                 data.pop(key, None)
             for key in SBT3D_KEYS if self.model != "sbt3d" else ():
                 data.pop(key, None)
+            if data.get("K_source", 0) is None:  # only a calibrated K carries one
+                data.pop("K_source")
         return data
 
 
@@ -542,6 +570,19 @@ class Bar2DCase(RederivesMaterial, Section):
         return self
 
     @model_validator(mode="after")
+    def _k_reference_fits_the_case(self):
+        """drag.K: {from: stokes2d | sbt3d}: the reference case (this swimmer in that model) must be valid."""
+        if not isinstance(self.drag.K, KFromModel):
+            return self
+        reference = self.drag.K
+        try:
+            type(self).model_validate(reference_case_of(self, reference), context={"point": True})
+        except ValueError as error:  # pydantic's ValidationError is a ValueError
+            raise ValueError(f"drag.K (from {reference.source}): the reference case cannot be built: "
+                             f"{_first_problem(error)}") from None
+        return self
+
+    @model_validator(mode="after")
     def _amplitudes_below_the_length(self):
         length = self.flagellum.length
         amplitudes = {"actuation.target_y0a": self.actuation.target_y0a,
@@ -669,6 +710,25 @@ class Bar2DCase(RederivesMaterial, Section):
                              f"{points} points on the line (at most {limit}{' with a wall' if drag.wall_distance else ''}: "
                              "the dense mobility's memory grows as their square); use fewer bars or points per blob")
         return self
+
+
+def reference_case_of(case: "Bar2DCase", reference) -> dict:
+    """The mapping of `case` solved by a reference model (schema.k_source.reference_case_data), its K dropped."""
+    data = case.model_dump(mode="json", exclude_none=True)
+    data["drag"].pop("K", None)
+    data["drag"].pop("K_source", None)
+    return reference_case_data(data, reference)
+
+
+def _first_problem(error: ValueError) -> str:
+    """One line of a validation error: the first problem, with its location."""
+    errors = getattr(error, "errors", None)
+    if callable(errors):
+        first = errors()[0]
+        location = ".".join(str(part) for part in first.get("loc", ()) if not str(part).startswith("function-"))
+        message = str(first.get("msg", "")).removeprefix("Value error, ")
+        return f"{location}: {message}" if location else message
+    return str(error)
 
 
 class Bar2DCommandCase(Bar2DCase):

@@ -34,6 +34,7 @@ from afms_cli.models.bar2d.slender import SBT3DSpec, sbt3d_spec
 from afms_cli.physics import bar_joint, crft, k_formulas, uniform
 from afms_cli.physics.drag import rft_drag_coefficients
 from afms_cli.schema.k_formula import KFormula
+from afms_cli.schema.k_source import KFromModel
 
 
 @dataclass(frozen=True)
@@ -209,6 +210,9 @@ def drag_coefficients(case: Bar2DCase, widths: np.ndarray):
     drag, fluid, flagellum = case.drag, case.fluid, case.flagellum
     bars = widths.size
     if drag.model == "crft":
+        if isinstance(drag.K, KFromModel):  # calibrated by the command before any solve (workflows.fitk.reference)
+            raise SolverError(f"drag.K {{from: {drag.K.source}}} is calibrated by afms bar2d, sweep and steer before "
+                              "the case is solved; this solve was given the case uncalibrated")
         if isinstance(drag.K, KFormula):
             K = np.broadcast_to(formula_K(case, drag.K, widths), (bars,)).copy()
         else:

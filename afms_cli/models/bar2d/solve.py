@@ -47,6 +47,7 @@ def case_label(case: Bar2DCase) -> str:
     """A one-line description of a case's parameters, for error messages ('N=20, L=... m, ..., drag crft K=5.2')."""
     fl, m, d = case.flagellum, case.material, case.drag
     K = f"{d.K.form} K({d.K.x}) {d.K.name or ''}".rstrip() if isinstance(d.K, KFormula) else d.K
+    K = f"from {d.K.source}" if hasattr(d.K, "source") else K
     drag = f"crft K={K}" if d.model == "crft" else d.model
     stiffness = f"E={m.youngs_modulus:g} Pa" if fl.bending_stiffness is None else f"EI={fl.bending_stiffness:g} N m^2"
     return (f"N={case.numerics.bars}, L={fl.length:g} m, W_y0={fl.width:g} m, lambda={fl.taper:g}, "
@@ -165,6 +166,8 @@ def _drag_summary(case: Bar2DCase, model: Model) -> dict:
         formula = case.drag.K
         out["K_formula"] = {"name": formula.name, "x": formula.x, "form": formula.form, "source": formula.source,
                             "second_moment": formula.second_moment}
+    if case.drag.K_source is not None:  # K calibrated against a reference model (K: {from: stokes2d})
+        out["K_source"] = case.drag.K_source
     if case.flagellum.section == "rectangular":
         out["second_moment"] = case.flagellum.second_moment
     return out

@@ -4,6 +4,8 @@
     base: ../fig4-2.yaml             # the bar2d case every FSI row starts from (path or mapping)
     fsi:
       table: sec4-2.csv              # FSI table (see afms_cli.workflows.fitk.fsi), relative to the fit file
+      model: {from: stokes2d, drag: {domain: [2000 um, 500 um]}, set: {numerics.rtol: 1e-5}}
+                                     # optional: solve each row with afms's 2D FSI (the table has no velocities)
       rows: [uniform-headless]       # optional: the rows (by case label) to use
       columns: {L_um: flagellum.length, y0a_um: actuation.target_y0a}   # CSV column -> case path
       ignore_columns: [Fa_uN]        # kept for reference, not used
@@ -32,14 +34,12 @@ from typing import Any, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
-from afms_cli.schema.section import Section
-from afms_cli.schema.section import Title
+from afms_cli.schema.k_source import K_LIMITS, ReferenceModel
 from afms_cli.schema.quantities import number
+from afms_cli.schema.section import Section, Title
 
 #: Most bar2d solves a single K search may use.
 MAX_SOLVES_LIMIT = 200
-#: The K a search may reach (Eq 4.12/4.20 are positive for every K; Chapter 5 uses K up to 177).
-K_LIMITS = (-100.0, 1000.0)
 KValue = number(ge=K_LIMITS[0], le=K_LIMITS[1])
 
 
@@ -52,6 +52,8 @@ class FsiSource(Section):
     ignore_columns: list[str] = Field(default_factory=list, title="columns kept for reference only")
     velocity_periods: tuple[number(ge=0.0), number(gt=0.0)] | None = Field(
         None, title="[start, stop] in actuation periods: V_ave of trajectory rows (default: the case's window)")
+    model: ReferenceModel | None = Field(
+        None, title="solve every row with afms's own model ({from: stokes2d} or sbt3d) instead of reading its velocity")
 
     @model_validator(mode="after")
     def _window(self):

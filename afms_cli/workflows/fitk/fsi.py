@@ -55,6 +55,8 @@ class FsiRow:
     V_ave : float or None
         Measured terminal velocity, m/s (None when the row names a trajectory).
     trajectory : Path or None
+    cells : dict
+        The mapped columns' cells as written in the file.
     """
 
     case: str
@@ -62,6 +64,7 @@ class FsiRow:
     parameters: dict
     V_ave: float | None = None
     trajectory: Path | None = None
+    cells: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -81,7 +84,7 @@ class FsiTable:
     columns: dict = field(default_factory=dict)
 
 
-def read_fsi_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) -> FsiTable:
+def read_fsi_table(path: Path, columns: dict[str, str], ignore: list[str] = (), solved: str | None = None) -> FsiTable:
     """Read and check an FSI table.
 
     Parameters
@@ -91,6 +94,8 @@ def read_fsi_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) 
         CSV column -> bar2d case path (e.g. {'L_um': 'flagellum.length'}).
     ignore : list of str
         Columns kept in the file for reference only.
+    solved : str, optional
+        The model that solves every row (fsi.model's `from`): the table then gives parameters only.
 
     Returns
     -------
@@ -116,7 +121,11 @@ def read_fsi_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) 
                        "list the other in fsi.ignore_columns")
     velocity_column = velocities[0] if velocities else VELOCITY_COLUMN
     has_velocity, has_trajectory = velocity_column in header, TRAJECTORY_COLUMN in header
-    if not (has_velocity or has_trajectory):
+    if solved is not None and (has_velocity or has_trajectory):
+        column = velocity_column if has_velocity else TRAJECTORY_COLUMN
+        raise csv_problem(path, None, column, f"fsi.model solves every row with {solved}: the table gives the cases' "
+                          "parameters only (remove this column, list it in fsi.ignore_columns, or drop fsi.model to fit to it)")
+    if solved is None and not (has_velocity or has_trajectory):
         raise csv_problem(path, None, VELOCITY_COLUMN, f"missing (give the measured {VELOCITY_COLUMN} or a "
                        f"{TRAJECTORY_COLUMN} column naming time-series files)")
     for column in columns:
@@ -159,10 +168,10 @@ def read_fsi_table(path: Path, columns: dict[str, str], ignore: list[str] = ()) 
             if not trajectory.is_file():
                 problem = "is not a file" if trajectory.exists() else "no such file"
                 raise csv_problem(path, number, TRAJECTORY_COLUMN, f"{problem}: {trajectory}")
-        if (V_ave is None) == (trajectory is None):
+        if solved is None and (V_ave is None) == (trajectory is None):
             raise csv_problem(path, number, velocity_column, f"give exactly one of {velocity_column} and "
                            f"{TRAJECTORY_COLUMN} in each row")
-        rows.append(FsiRow(label, number, parameters, V_ave, trajectory))
+        rows.append(FsiRow(label, number, parameters, V_ave, trajectory, {column: cell[column] for column in columns}))
     return FsiTable(path, rows, dict(columns))
 
 

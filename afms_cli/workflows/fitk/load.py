@@ -35,14 +35,21 @@ class FitRow:
     window : (float, float)
         The periods V_ave is taken over.
     trajectory : afms_cli.workflows.fitk.fsi.Trajectory or None
-        The FSI head series, when the row names one.
+        The FSI head series, when the row names one (or once its reference is solved).
+    reference : dict or None
+        With fsi.model: the row's reference case (normalised), solved by afms (V_fsi is None until then).
+    fsi_source : dict or None
+        Where the FSI values came from: {'from': 'csv', 'table': name}, or the solved reference's report.
     """
 
     label: str
     case_json: dict
-    V_fsi: float
+    V_fsi: float | None
     window: tuple[float, float]
     trajectory: Any = None
+    reference: dict | None = None
+    fsi_source: dict | None = None
+    cells: dict | None = None
 
 
 @dataclass(frozen=True)
@@ -165,8 +172,9 @@ def _load_fit(raw: dict, folder: Path) -> LoadedFit:
     identity = {
         "fit": spec.fit.model_dump(mode="json", exclude={"K_formula"}) | {"K_start": K_start},
         "scan": spec.scan.model_dump(mode="json") if spec.scan else None,
-        "rows": [{"case": row.label, "point": row.case_json, "V_fsi": row.V_fsi, "window": list(row.window),
-                  "trajectory": _digest(row.trajectory)} for row in rows],
+        "rows": [{"case": row.label, "point": row.case_json, "window": list(row.window),
+                  **({"reference": row.reference} if row.reference is not None else
+                     {"V_fsi": row.V_fsi, "trajectory": _digest(row.trajectory)})} for row in rows],
         "K_formula": formula,
         "k_points": k_points,
         "regression": [item.model_dump(mode="json") for item in spec.regression],
@@ -263,7 +271,8 @@ def _rows(spec, folder: Path, base_normal: dict, model_cls) -> list[FitRow]:
             raise CaseError(f"fsi.columns.{column}: '{path}' is what fitk fits; FSI rows give the swimmer and "
                             "its actuation")
     table_path = referenced_path(fsi.table, folder)
-    table = read_fsi_table(table_path, fsi.columns, fsi.ignore_columns)
+    solved = fsi.model.source if fsi.model is not None else None
+    table = read_fsi_table(table_path, fsi.columns, fsi.ignore_columns, solved)
     chosen = table.rows
     if fsi.rows is not None:
         labels = [row.case for row in table.rows]
@@ -279,14 +288,18 @@ def _rows(spec, folder: Path, base_normal: dict, model_cls) -> list[FitRow]:
         case = _row_case(raw, model_cls, table_path, fsi_row, fsi.columns)
         periods, last = case.numerics.periods, case.numerics.velocity_periods
         window = (float(periods - last), float(periods))
+        if fsi.model is not None:
+            if fsi.velocity_periods is not None:
+                window = _window(fsi.velocity_periods, periods, fsi_row)
+            reference = _reference_case(case, fsi.model, model_cls, table_path, fsi_row)
+            rows.append(FitRow(fsi_row.case, case.model_dump(mode="json", exclude_none=True), None, window,
+                               reference=reference, cells=dict(fsi_row.cells)))
+            continue
         trajectory = None
         V_fsi = fsi_row.V_ave
         if fsi_row.trajectory is not None:
             if fsi.velocity_periods is not None:
-                window = tuple(float(p) for p in fsi.velocity_periods)
-                if window[1] > periods:
-                    raise CaseError(f"fsi.velocity_periods: the window ends at period {window[1]:g}, after the "
-                                    f"case's numerics.periods ({periods}) for row {fsi_row.case!r}")
+                window = _window(fsi.velocity_periods, periods, fsi_row)
             trajectory = read_trajectory(fsi_row.trajectory)
             f = case.actuation.frequency
             if trajectory.t[-1] < window[1] / f * (1 - 1e-9):
@@ -298,9 +311,36 @@ def _rows(spec, folder: Path, base_normal: dict, model_cls) -> list[FitRow]:
                 raise CaseError("the head does not move over the compared periods (V_ave = 0)",
                                 source=str(fsi_row.trajectory))
         rows.append(FitRow(fsi_row.case, case.model_dump(mode="json", exclude_none=True), float(V_fsi), window,
-                           trajectory))
+                           trajectory, fsi_source={"from": "csv", "table": table_path.name}))
     return rows
 
+
+def _window(velocity_periods, periods: int, fsi_row) -> tuple[float, float]:
+    """fsi.velocity_periods as a window, inside the case's run."""
+    window = tuple(float(p) for p in velocity_periods)
+    if window[1] > periods:
+        raise CaseError(f"fsi.velocity_periods: the window ends at period {window[1]:g}, after the "
+                        f"case's numerics.periods ({periods}) for row {fsi_row.case!r}")
+    return window
+
+
+def _reference_case(case, model, model_cls, table_path: Path, fsi_row) -> dict:
+    """The row's case in the reference model (fsi.model), validated; a problem names the row and the model."""
+    from pydantic import ValidationError
+
+    from afms_cli.inputs.validation import format_validation_error
+    from afms_cli.models.bar2d.case import reference_case_of
+
+    try:
+        data = reference_case_of(case, model)
+        reference = model_cls.model_validate(data)
+    except ValidationError as error:
+        problem = format_validation_error(error, model_cls=model_cls)[0]
+        raise CaseError(f"row {fsi_row.row} (case {fsi_row.case!r}): fsi.model ({model.source}) cannot represent "
+                        f"this row: {problem}", source=str(table_path)) from None
+    except ValueError as error:
+        raise CaseError(f"fsi.model.{error}") from None
+    return reference.model_dump(mode="json", exclude_none=True)
 
 def _row_case(raw: dict, model_cls, table_path: Path, fsi_row, columns: dict):
     """Validate one row's case; a problem names the file, the row and the column it came from."""

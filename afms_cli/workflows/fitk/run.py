@@ -74,14 +74,103 @@ def compute(loaded: LoadedFit, context) -> Outcome:
     """
     import yaml
 
-    jobs = context.options["jobs"]
+    from afms_cli.engine.parallel import Execution
+
+    options = context.options
+    jobs = options["jobs"]
     started = time.perf_counter()
-    outcome = compute_fit(loaded, jobs, context.progress, context.partial())  # each fitted row, kept until committed
-    outcome["result"]["timing"] = {"jobs": jobs, "fit_s": time.perf_counter() - started}
     texts = {}
+    if any(row.reference is not None for row in loaded.rows):  # fsi.model: the FSI rows solved by afms first
+        execution = Execution(jobs=jobs, backend=options.get("backend", "loky"), scheduler=options.get("scheduler"))
+        loaded = solved_rows(loaded, context.store.root, execution, context.progress)
+        texts.update(fsi_files(loaded))
+    solved_s = time.perf_counter() - started
+    outcome = compute_fit(loaded, jobs, context.progress, context.partial())  # each fitted row, kept until committed
+    outcome["result"]["timing"] = {"jobs": jobs, "fsi_s": solved_s, "fit_s": time.perf_counter() - started - solved_s}
     if outcome["formulas"]:
         texts[REGRESSION_FILE] = yaml.safe_dump({"afms": "k-formulas", "formulas": outcome["formulas"]}, sort_keys=False)
     return Outcome(result=outcome["result"], tables=outcome["tables"], warnings=outcome["warnings"], texts=texts)
+
+
+def solved_rows(loaded: LoadedFit, runs_root, execution, progress: Callable[[str], None]) -> LoadedFit:
+    """The fit with its fsi.model rows solved (workflows.fitk.reference): each row's V_fsi and head series.
+
+    Each reference is a bar2d run in the run store, so a fit that is stopped resumes from the rows solved,
+    and rows shared with other fits or cases are solved once.
+
+    Raises
+    ------
+    SolverError
+        A reference solve that fails, or a reference that does not move (naming the row).
+    """
+    from dataclasses import replace
+
+    import numpy as np
+
+    from afms_cli.models.bar2d.case import Bar2DCase
+    from afms_cli.workflows.fitk.fsi import Trajectory
+    from afms_cli.workflows.fitk.reference import reference_report, reference_velocity, solve_references
+
+    chosen = [row for row in loaded.rows if row.reference is not None]
+    try:
+        answers = solve_references([row.reference for row in chosen], runs_root, execution, progress, "fitk: FSI rows")
+    except SolverError as error:
+        raise SolverError(f"fitk: an FSI row's reference solve failed: {error}") from None
+    settings = loaded.spec.fsi.model.settings()
+    solved = {}
+    for row, answer in zip(chosen, answers):
+        frequency = Bar2DCase.model_validate(row.case_json).actuation.frequency
+        V = reference_velocity(answer, row.window, frequency)
+        if not V > 0:
+            raise SolverError(f"fitk: FSI row {row.label!r}: the {answer['drag']} reference does not move over periods "
+                              f"{row.window[0]:g}-{row.window[1]:g} ({answer['run']})")
+        trajectory = Trajectory(Path(answer["run"]), answer["t_s"], np.column_stack([answer["x_m"], answer["y_m"]]))
+        solved[row.label] = replace(row, V_fsi=V, trajectory=trajectory,
+                                    fsi_source=reference_report(answer, settings) | {"V_window_um_s": V * 1e6})
+    return replace(loaded, rows=[solved.get(row.label, row) for row in loaded.rows])
+
+
+def fsi_files(loaded: LoadedFit) -> dict[str, str]:
+    """The solved FSI rows as files in the documented FSI schema (workflows.fitk.fsi), to share and refit.
+
+    fsi.csv has the rows' case labels, their parameter columns as given, the reference's F_a and a
+    `trajectory` column naming fsi-<n>.csv (t_s, x_um, y_um of the head); fsi-refit.yaml is a fit file that
+    fits them again from these files alone (with the same base case and fit settings).
+    """
+    import csv
+    import io
+
+    import yaml
+
+    spec = loaded.spec
+    table_columns = list(spec.fsi.columns)
+    texts: dict[str, str] = {}
+    out = io.StringIO()
+    out.write(f"# afms fitk: FSI rows solved by {spec.fsi.model.source} "
+              f"({', '.join(f'{k}={v}' for k, v in spec.fsi.model.drag.items()) or 'its defaults'}); "
+              "refit with fsi-refit.yaml\n")
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["case", *table_columns, "Fa_uN", "trajectory"])
+    for n, row in enumerate(loaded.rows, start=1):
+        series = f"fsi-{n:03d}.csv"
+        writer.writerow([row.label, *[row.cells[c] for c in table_columns],
+                         f"{row.fsi_source['F_a_N'] * 1e6:.7g}", series])
+        lines = ["t_s,x_um,y_um"] + [f"{t:.9g},{x * 1e6:.9g},{y * 1e6:.9g}"
+                                     for t, (x, y) in zip(row.trajectory.t, row.trajectory.r)]
+        texts[series] = "\n".join(lines) + "\n"
+    texts["fsi.csv"] = out.getvalue()
+    base = {key: value for key, value in loaded.rows[0].case_json.items()} if loaded.rows else None
+    refit = {"title": f"Refit of the FSI rows afms solved with {spec.fsi.model.source}",
+             "base": base,
+             "fsi": {"table": "fsi.csv", "columns": dict(spec.fsi.columns), "ignore_columns": ["Fa_uN"],
+                     **({"velocity_periods": list(spec.fsi.velocity_periods)} if spec.fsi.velocity_periods else {})},
+             "fit": spec.fit.model_dump(mode="json", exclude_none=True, exclude={"K_formula"}),
+             "regression": [item.model_dump(mode="json", exclude_none=True) for item in spec.regression
+                            if item.points == "fits"]}
+    if spec.fit.K_formula is not None:
+        refit["fit"]["mode"] = "per_case"
+    texts["fsi-refit.yaml"] = yaml.safe_dump(refit, sort_keys=False)
+    return texts
 
 
 def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], partial: Path | None = None) -> dict:
@@ -120,6 +209,7 @@ def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], p
     answers = resumable_map(rows.fit_row, arguments, jobs, partial, progress, "fitk: FSI cases")
     for row, answer in zip(loaded.rows, answers):
         answer["case"] = row.label
+        answer["fsi_source"] = row.fsi_source
         progress(f"fitk: {row.label}: K = {answer['K']:.6g} ({answer['solves']} solves), V = "
                  f"{answer['V_model_um_s']:.6g} um/s against {answer['V_fsi_um_s']:.6g}")
     result: dict[str, Any] = {"mode": spec.fit.mode, "drag": "crft", "v_rtol": spec.fit.v_rtol}

@@ -27,10 +27,12 @@ def fit_entry(answer: dict) -> dict:
     -------
     dict
         case, K, V_fsi_um_s, V_model_um_s, rel_error, solves, converged, bracket, second_moment, y0a_um,
-        F_a_N, max_position_error(_all) where present, drag, alpha, lambda, beta; with per_bar, direct_K and rft.
+        F_a_N, max_position_error(_all) where present, fsi_source ({'from': 'csv', 'table': ...}, or the
+        reference model's report: from, settings, hydrodynamics, run, V_ave_um_s, F_a_N), drag, alpha, lambda,
+        beta; with per_bar, direct_K and rft.
     """
     keys = ("case", "K", "V_fsi_um_s", "V_model_um_s", "rel_error", "solves", "converged", "bracket", "second_moment",
-            "y0a_um", "F_a_N", "max_position_error", "max_position_error_all")
+            "y0a_um", "F_a_N", "max_position_error", "max_position_error_all", "fsi_source")
     entry = {key: answer[key] for key in keys if key in answer}
     entry["drag"] = "crft"
     entry.update({name: value for name, value in answer["regressors"].items()})
@@ -69,6 +71,8 @@ def run_tables(answers: list[dict], points: dict, regressions: list[dict]) -> di
         for answer in answers:
             entry = fit_entry(answer)
             row = {key: value for key, value in entry.items() if not isinstance(value, (dict, list))}
+            source = entry.get("fsi_source") or {}
+            row["fsi_source"], row["fsi_run"] = source.get("from"), source.get("run")
             row["bracket_low"], row["bracket_high"] = (answer["bracket"] or [None, None])
             row["integrations"] = answer["integrations"]
             if "direct" in answer:
