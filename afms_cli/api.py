@@ -44,14 +44,17 @@ def bar2d(case: str | Path | dict, *, runs_root: str | Path = "runs", force: boo
 
 
 def fitk(fit_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,
+         backend: str = "loky", scheduler: str | None = None,
          progress: Callable[[str], None] | None = None) -> RunResult:
     """Calibrate the CRFT factor K against FSI results (Sec 4.6-4.7) and regress it (Table 4-1).
 
     run.result holds 'fits' (one {case, K, V_fsi_um_s, V_model_um_s, rel_error, solves, ...} per FSI row),
     'regression' and, for mode shared, 'shared'; run.table reads 'fits', 'evaluations', 'trajectories',
-    'regression'; run.run_dir / 'regression.yaml' is a K-formula file for `drag.K: {from: ...}`.
+    'regression'; run.run_dir / 'regression.yaml' is a K-formula file for `drag.K: {from: ...}`. With
+    `fsi.model` the FSI rows are solved by afms first (`backend` 'dask' with `scheduler` sends them to a cluster).
     """
-    return execute("fitk", fit_file, runs_root=runs_root, force=force, jobs=jobs, progress=progress)
+    return execute("fitk", fit_file, runs_root=runs_root, force=force, jobs=jobs, backend=backend,
+                   scheduler=scheduler, progress=progress)
 
 
 def compare_exp(compare_file: str | Path | dict, *, runs_root: str | Path = "runs", force: bool = False, jobs: int = 2,

@@ -121,6 +121,9 @@ class Regression(Section):
     form: Literal["linear", "rational"] = Field(title="linear a x + b, or (a x^2 + b x + c)/(x + d)")
     scale: number(gt=0.0) = Field(1.0, title="unit of x (Table 4-1's beta: 1e-6)")
     points: Literal["fits", "k_points"] = Field("fits", title="this fit's K values, or the k_points table")
+    rows: list[str] | None = Field(None, min_length=1, title="fits: the FSI rows (case labels) to regress (default: all)")
+    published: KReference | None = Field(
+        None, title="fits: a published formula to compare with (its K at each row, and CRFT's V error with it)")
     set: str | None = Field(None, title="k_points: the rows whose 'set' column has this value")
     second_moment: Literal["in_plane", "out_of_plane"] | None = Field(
         None, title="k_points: the convention the K values hold for (fits: taken from the cases)")
@@ -158,6 +161,12 @@ class FitFile(Section):
             if item.points == "fits" and (item.set is not None or item.second_moment is not None):
                 raise ValueError(f"regression[{i}] ({item.name}): set and second_moment describe k_points rows; "
                                  "remove them (fits take both from the cases)")
+            if item.published is not None and item.points != "fits":
+                raise ValueError(f"regression[{i}] ({item.name}): published compares a formula with this fit's rows "
+                                 "(points: fits)")
+            if item.rows is not None and item.points != "fits":
+                raise ValueError(f"regression[{i}] ({item.name}): rows picks FSI rows of this fit (points: fits); for "
+                                 "k_points use set")
             if item.points == "fits" and self.fit.mode == "shared":
                 raise ValueError(f"regression[{i}] ({item.name}): mode shared fits one K, nothing to regress")
         return self

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -68,6 +68,8 @@ class LoadedFit:
         The K-points table: {'columns': {name: list}, 'sets': list}.
     key_identity : dict
         What keys the run (`identity`).
+    published : dict
+        Regression name -> the published formula it is compared with (KFormula JSON).
     case_file : str
         The name the normalised fit file is written under in the run folder.
     """
@@ -78,6 +80,7 @@ class LoadedFit:
     formula: dict | None
     k_points: dict | None
     key_identity: dict
+    published: dict = field(default_factory=dict)
     case_file: str = "fit.yaml"
 
     def identity(self) -> dict:
@@ -154,6 +157,23 @@ def _load_fit(raw: dict, folder: Path) -> LoadedFit:
         if formula is not None:
             _check_formula(formula, rows)
     _check_regressions(spec, rows)
+    published = {}
+    for i, item in enumerate(spec.regression):
+        if item.published is None:
+            continue
+        reference = {"from": item.published.source, "name": item.published.name}
+        chosen = pick_formula({k: v for k, v in reference.items() if v is not None}, folder, f"regression[{i}].published")
+        try:
+            published[item.name] = KFormula.model_validate(chosen).model_dump(mode="json")
+        except ValidationError as error:
+            raise CaseError(format_validation_error(error, prefix=f"regression[{i}].published", model_cls=KFormula)) from None
+        convention = published[item.name].get("second_moment")
+        for row in rows:
+            flagellum = row.case_json["flagellum"]
+            own = flagellum.get("second_moment") if flagellum["section"] == "rectangular" else None
+            if convention and own and own != convention and (item.rows is None or row.label in item.rows):
+                raise CaseError(f"regression[{i}].published: {published[item.name]['name']} holds for second_moment "
+                                f"{convention}, but case {row.label!r} uses {own} (K depends on the convention, NOTES.md)")
     k_points = None
     if spec.k_points is not None:
         path = referenced_path(spec.k_points, folder)
@@ -177,9 +197,10 @@ def _load_fit(raw: dict, folder: Path) -> LoadedFit:
                      {"V_fsi": row.V_fsi, "trajectory": _digest(row.trajectory)})} for row in rows],
         "K_formula": formula,
         "k_points": k_points,
-        "regression": [item.model_dump(mode="json") for item in spec.regression],
+        "regression": [item.model_dump(mode="json", exclude={"published"}) for item in spec.regression],
+        "published": published,
     }
-    return LoadedFit(spec, rows, K_start, formula, k_points, identity)
+    return LoadedFit(spec, rows, K_start, formula, k_points, identity, published)
 
 
 def _check_formula(formula: dict, rows: list[FitRow]) -> None:
@@ -201,17 +222,22 @@ def _check_regressions(spec, rows: list[FitRow]) -> None:
     from afms_cli.workflows.fitk.fit import regressor
 
     cases = [Bar2DCase.model_validate(row.case_json) for row in rows]
+    labels = [row.label for row in rows]
     for i, item in enumerate(spec.regression):
         if item.points != "fits":
             continue
-        values = [regressor(case, item.x, 1.0) for case in cases]
-        missing = [row.label for row, value in zip(rows, values) if value is None]
+        missing = [label for label in item.rows or () if label not in labels]
+        if missing:
+            raise CaseError(f"regression[{i}] ({item.name}).rows: no FSI row {missing[0]!r} (rows: {', '.join(labels)})")
+        picked = [(row, case) for row, case in zip(rows, cases) if item.rows is None or row.label in item.rows]
+        values = [regressor(case, item.x, 1.0) for _, case in picked]
+        missing = [row.label for (row, _), value in zip(picked, values) if value is None]
         if missing:
             raise CaseError(f"regression[{i}] ({item.name}): x = beta is mu f / E, and case {missing[0]!r} gives "
                             "flagellum.bending_stiffness instead of material.youngs_modulus")
         _check_points(i, item, values)
         conventions = {case.flagellum.second_moment if case.flagellum.section == "rectangular" else None
-                       for case in cases}
+                       for _, case in picked}
         if len(conventions) > 1:
             raise CaseError(f"regression[{i}] ({item.name}): the cases mix second-moment conventions; their Ks do not "
                             "belong to one formula")

@@ -191,8 +191,15 @@ def calibrated_case(case, answer: dict, runs_root: str | Path, progress: Callabl
         "V_reference_um_s", "V_model_um_s", "rel_error", "solves", "converged")},
         "window_periods": list(window), "calibration": f"{K_FOLDER}/{key}",
         "second_moment": case.flagellum.second_moment if case.flagellum.section == "rectangular" else None}
+    from afms_cli.models.bar2d.calibrate import AMPLITUDE_MARGIN
+
     drag = case.drag.model_copy(update={"K": float(fitted["K"]), "K_source": source})
-    return case.model_copy(update={"drag": drag})
+    update = {"drag": drag}
+    tight = reference.v_rtol / AMPLITUDE_MARGIN  # the amplitude as the calibration solved it (V ~ y0a^2)
+    if case.actuation.target_y0a is not None and case.numerics.target_rtol > tight:
+        update["numerics"] = case.numerics.model_copy(update={"target_rtol": tight})
+        source["target_rtol"] = tight
+    return case.model_copy(update=update)
 
 
 def _fit(case, V_reference: float, window: tuple[float, float], search: dict) -> dict[str, Any]:

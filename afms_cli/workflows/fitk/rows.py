@@ -15,7 +15,7 @@ from afms_cli.errors import SolverError
 
 
 def fit_row(label: str, case_json: dict, V_fsi: float, window, fit: dict, K_start: float, formula: dict | None,
-            scan: dict | None, trajectory) -> dict:
+            scan: dict | None, trajectory, published: dict | None = None) -> dict:
     """Fit one FSI row (a joblib task: plain arguments in, plain values out).
 
     Parameters
@@ -38,6 +38,8 @@ def fit_row(label: str, case_json: dict, V_fsi: float, window, fit: dict, K_star
         The fit file's `scan` section as JSON: K values solved for the V(K) figure.
     trajectory : (ndarray, ndarray) or None
         The FSI head series t (s, shape (n,)) and r (m, shape (n, 2)).
+    published : dict, optional
+        Regression name -> a published K formula (JSON): its K for this case and V_CRFT with it.
 
     Returns
     -------
@@ -57,13 +59,13 @@ def fit_row(label: str, case_json: dict, V_fsi: float, window, fit: dict, K_star
 
     case = Bar2DCase.model_validate(case_json)
     try:
-        return _fit_row(case, V_fsi, window, fit, K_start, formula, scan, trajectory)
+        return _fit_row(case, V_fsi, window, fit, K_start, formula, scan, trajectory, published or {})
     except SolverError as error:
         raise SolverError(f"fitk, FSI case {label!r}: {error}" + ("" if "[N=" in str(error) else f" [{case_label(case)}]")) from None
 
 
 def _fit_row(case, V_fsi: float, window, fit: dict, K_start: float, formula: dict | None, scan: dict | None,
-             trajectory) -> dict:
+             trajectory, published: dict) -> dict:
     """fit_row's answer for a validated case (its SolverError not yet naming the row)."""
     import numpy as np
 
@@ -117,6 +119,12 @@ def _fit_row(case, V_fsi: float, window, fit: dict, K_start: float, formula: dic
             answer["warnings"].append({"bound": "k_formula_range", "message": (
                 f"direct-K: bar slenderness {alphas.min():.4g}-{alphas.max():.4g} lies outside the formula's "
                 f"alpha range {low:.4g}-{high:.4g} (extrapolated)")})
+    answer["published"] = {}
+    for name, item in published.items():  # the consequence of a published K: CRFT's V error against this FSI
+        K_bars = fitk.direct_K(case, KFormula.model_validate(item))
+        K_value = float(K_bars[0]) if np.ptp(K_bars) == 0 else K_bars
+        V = curve(K_value, "published")
+        answer["published"][name] = {"K": float(np.mean(K_bars)), "V_model_um_s": V * 1e6, "rel_error": V / V_fsi - 1.0}
     if scan is not None:
         first, last = scan["K"]
         Ks = np.geomspace(first, last, scan["points"]) if scan["spacing"] == "log" else np.linspace(first, last, scan["points"])

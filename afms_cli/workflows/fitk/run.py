@@ -203,7 +203,8 @@ def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], p
     spec = loaded.spec
     arguments = [(row.label, row.case_json, row.V_fsi, row.window, spec.fit.model_dump(mode="json", exclude={"K_formula"}),
                   loaded.K_start, loaded.formula, spec.scan.model_dump(mode="json") if spec.scan else None,
-                  None if row.trajectory is None else (row.trajectory.t, row.trajectory.r)) for row in loaded.rows]
+                  None if row.trajectory is None else (row.trajectory.t, row.trajectory.r),
+                  _published_for(loaded, row.label)) for row in loaded.rows]
     if arguments:
         progress(f"fitk: fitting K for {len(arguments)} FSI case(s) on {min(jobs, len(arguments))} worker(s)")
     answers = resumable_map(rows.fit_row, arguments, jobs, partial, progress, "fitk: FSI cases")
@@ -231,6 +232,12 @@ def compute_fit(loaded: LoadedFit, jobs: int, progress: Callable[[str], None], p
     tables = run_tables(answers, points_table, regressions)
     warnings = _warnings(answers)
     return {"result": result, "tables": tables, "formulas": formulas, "warnings": warnings}
+
+
+def _published_for(loaded: LoadedFit, label: str) -> dict:
+    """The published formulas a row is compared with: those of the regressions that take it (name -> KFormula JSON)."""
+    return {item.name: loaded.published[item.name] for item in loaded.spec.regression
+            if item.name in loaded.published and (item.rows is None or label in item.rows)}
 
 
 def _warnings(answers: list[dict]) -> list[dict]:
@@ -278,12 +285,14 @@ def _regressions(loaded: LoadedFit, answers: list[dict]):
     from afms_cli.workflows.fitk import fit as fitk
 
     results, formulas = [], []
+    chosen: list = []
     points: dict[str, list] = {"name": [], "x": [], "K": []}
     for item in loaded.spec.regression:
         if item.points == "fits":
-            x = np.array([answer["regressors"][item.x] / item.scale for answer in answers])
-            K = np.array([answer["K"] for answer in answers])
-            conventions = {answer["second_moment"] for answer in answers}
+            chosen = [answer for answer in answers if item.rows is None or answer["case"] in item.rows]
+            x = np.array([answer["regressors"][item.x] / item.scale for answer in chosen])
+            K = np.array([answer["K"] for answer in chosen])
+            conventions = {answer["second_moment"] for answer in chosen}
             if len(conventions) > 1:
                 raise SolverError(f"fitk: regression {item.name}: the rows mix second-moment conventions "
                                   f"({', '.join(sorted(map(str, conventions)))}); their Ks do not belong to one formula")
@@ -302,9 +311,20 @@ def _regressions(loaded: LoadedFit, answers: list[dict]):
                  "coefficients": fitted.coefficients, "uncertainty": fitted.uncertainty,
                  "r_squared": fitted.r_squared, "x_range": list(fitted.x_range), "points": fitted.points,
                  "drag": "crft", "second_moment": convention}
-        results.append(entry)
         formulas.append({**entry, "source": f"afms fitk ({item.points})"})
+        if item.name in loaded.published:
+            entry = {**entry, "published": _published_entry(loaded.published[item.name], item.name, chosen)}
+        results.append(entry)
         points["name"].extend([item.name] * x.size)
         points["x"].extend(x.tolist())
         points["K"].extend(K.tolist())
     return results, formulas, points
+
+
+def _published_entry(formula: dict, name: str, answers: list[dict]) -> dict:
+    """A published formula beside the fitted one: its coefficients, and per row its K and CRFT's V error with it."""
+    rows = [{"case": answer["case"], **answer["published"][name]} for answer in answers if name in answer.get("published", {})]
+    errors = [abs(row["rel_error"]) for row in rows]
+    return {"name": formula.get("name"), "form": formula["form"], "coefficients": formula["coefficients"],
+            "second_moment": formula.get("second_moment"), "source": formula.get("source"), "rows": rows,
+            "max_abs_rel_error": max(errors) if errors else None}

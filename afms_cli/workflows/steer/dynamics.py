@@ -371,6 +371,8 @@ def _results(spec, case, model, dynamics, actuation, controller, run) -> PointRe
         "bars": model.bars, "nfev": run.nfev, "njev": run.njev,
         "animation": spec.outputs.animation,
     }
+    if case.drag.K_source is not None:  # K calibrated against a reference model (K: {from: stokes2d})
+        summary["drag"] = {"model": case.drag.model, "K": case.drag.K, "K_source": case.drag.K_source}
     tables = {"trajectory": trajectory, "periods": periods, "frames": _frames(spec, model, run)}
     warnings = []
     if controller is not None:

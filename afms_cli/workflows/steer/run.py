@@ -30,6 +30,7 @@ class LoadedSteer:
     swimmer: object  # models.bar2d.case.Bar2DCase
     key_identity: dict
     case_file: str = "steer.yaml"
+    calibration: object = None  # the swimmer as written (its own actuation), when its K is {from: stokes2d}
 
     def identity(self) -> dict:
         """The normalised steering file with the swimmer's normalised case in place of its path."""
@@ -99,7 +100,27 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
     # flow, initial and numerics are in the swimmer's normalised case (its periods set by the steering)
     identity = spec.model_dump(mode="json", exclude_none=True, exclude={"title", "flow", "initial", "numerics"})
     identity["swimmer"] = swimmer_case(spec, swimmer).model_dump(mode="json", exclude_none=True)
-    return LoadedSteer(spec, swimmer, identity)
+    return LoadedSteer(spec, swimmer, identity, calibration=_calibration_case(swimmer, given, origin))
+
+
+def _calibration_case(swimmer, given: dict, origin: str | None):
+    """The swimmer with its own actuation, on which a K {from: stokes2d} is calibrated (None for another K).
+
+    The steering replaces the swimmer's actuation, but a K is calibrated "for this swimmer and actuation": the
+    swimmer file's own head force (or target_y0a) and numerics are what its reference model is solved with.
+    """
+    from afms_cli.inputs.validation import under, validate
+    from afms_cli.models.bar2d.case import Bar2DCommandCase
+    from afms_cli.schema.k_source import KFromModel
+
+    if not isinstance(swimmer.drag.K, KFromModel):
+        return None
+    try:
+        return validate(given, Bar2DCommandCase, "")
+    except CaseError as error:
+        problems = [under("swimmer", problem) for problem in error.problems]
+        raise CaseError([f"{problem} (drag.K {{from: {swimmer.drag.K.source}}} is calibrated on the swimmer's own "
+                         "actuation)" for problem in problems], source=origin) from None
 
 
 def load_input(source: str | Path | dict, context=None) -> LoadedSteer:
@@ -111,8 +132,16 @@ def compute(loaded: LoadedSteer, context) -> Outcome:
     """The pipeline's compute step: the steered trajectory (SolverError naming the case if it fails)."""
     from afms_cli.workflows.steer.dynamics import solve
 
+    swimmer = loaded.swimmer
+    if loaded.calibration is not None:  # K {from: stokes2d}: calibrated on the swimmer's own actuation, then steered
+        from afms_cli.engine.parallel import Execution
+        from afms_cli.engine.registry import COMMANDS
+
+        calibrated = COMMANDS["bar2d"].resolve("prepare")([loaded.calibration], context.store.root, Execution(jobs=1),
+                                                          context.progress)[0]
+        swimmer = swimmer.model_copy(update={"drag": calibrated.drag})
     try:
-        result = solve(loaded.spec, loaded.swimmer, context.progress)
+        result = solve(loaded.spec, swimmer, context.progress)
     except AfmsError:
         raise
     except Exception as error:  # numerical failure: name the case

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from afms_cli.engine.parallel import Execution
 from afms_cli.engine.registry import COMMANDS
 from afms_cli.errors import AfmsError
 
@@ -179,7 +180,7 @@ def block_task(command: str, plan, columns: dict):
         return BlockFailure(f"{type(error).__name__}: {error}")
 
 
-def point_task(command: str, base_raw: dict, overrides: list[dict]) -> list[dict]:
+def point_task(command: str, base_raw: dict, overrides: list[dict], runs_root: str | None = None) -> list[dict]:
     """Worker: each point of a chunk through the solver's solve_point; failures become error rows.
 
     Parameters
@@ -190,6 +191,9 @@ def point_task(command: str, base_raw: dict, overrides: list[dict]) -> list[dict
         The normalised base case.
     overrides : list of dict
         Per point, field path -> raw case value (`point_overrides`).
+    runs_root : str, optional
+        The run store, for the model's `prepare` hook (bar2d: a K calibrated against a reference model, each
+        point's reference and calibration cached there). Without it such a point is an error row.
 
     Returns
     -------
@@ -216,6 +220,8 @@ def point_task(command: str, base_raw: dict, overrides: list[dict]) -> list[dict
             rows.append({"error": "invalid case: " + "; ".join(format_validation_error(error, model_cls=model_cls))})
             continue
         try:
+            if entry.prepare is not None and runs_root is not None:  # one worker: the sweep's workers are the parallelism
+                case = entry.resolve("prepare")([case], runs_root, Execution(jobs=1), _silent)[0]
             result = solve_point(case)
         except AfmsError as error:
             rows.append({"error": str(error)})
@@ -232,6 +238,10 @@ def point_task(command: str, base_raw: dict, overrides: list[dict]) -> list[dict
         row["warning_messages"] = {w.bound: w.message for w in result.warnings}
         rows.append(row)
     return rows
+
+
+def _silent(message: str) -> None:
+    return None
 
 
 def _flatten(summary: dict) -> dict:

@@ -66,8 +66,10 @@ class Evolution:
         Per generation: its number, the best and mean objective, evaluations so far, failed trials.
     """
 
-    def __init__(self, sweep, partial: Path, metadata: dict, executor: ParallelExecutor, bar):
+    def __init__(self, sweep, partial: Path, metadata: dict, executor: ParallelExecutor, bar,
+                 runs_root: str | None = None):
         self.sweep, self.partial, self.metadata, self.executor, self.bar = sweep, partial, metadata, executor, bar
+        self.runs_root = runs_root
         self.settings = sweep.optimisation
         self.stored: dict[tuple, dict] = {}
         for path in sorted(partial.glob("gen-*.parquet")):
@@ -126,7 +128,7 @@ class Evolution:
     def _solve_and_store(self, trials: list[tuple], call: int, start: int, name: str) -> None:
         parameters = self.sweep.parameters
         missing = sorted({trial for trial in trials if trial not in self.stored})
-        solved = _solve(self.sweep, missing, self.executor)
+        solved = _solve(self.sweep, missing, self.executor, self.runs_root)
         self.evaluated += len(missing)
         rows = [solved.get(trial) or self.stored[trial] for trial in trials]
         columns = {p.parameter: np.array([trial[i] for trial in trials]) for i, p in enumerate(parameters)}
@@ -155,7 +157,7 @@ class Evolution:
 
 
 def optimise(sweep, partial: Path, metadata: dict, executor: ParallelExecutor,
-             progress: Progress) -> chunks.SweepPoints:
+             progress: Progress, runs_root: str | None = None) -> chunks.SweepPoints:
     """Run (or resume) the sweep's optimisation.
 
     Parameters
@@ -184,7 +186,7 @@ def optimise(sweep, partial: Path, metadata: dict, executor: ParallelExecutor,
     settings = sweep.optimisation
     bar = progress_bar(what="afms sweep", unit="generation", total=settings.generations + 1,
                        enabled=progress is not quiet)
-    evolution = Evolution(sweep, partial, metadata, executor, bar)
+    evolution = Evolution(sweep, partial, metadata, executor, bar, runs_root)
     try:
         # `workers` is scipy's hook for a map-like callable that evaluates a population: here it is the population
         # evaluator itself (it solves the trials in parallel and stores them), so the objective given is a dummy
@@ -238,7 +240,7 @@ def _check_first_population(rows: list[dict], objective: str) -> None:
                       "optimise one of its results")
 
 
-def _solve(sweep, trials: list[tuple], executor: ParallelExecutor) -> dict[tuple, dict]:
+def _solve(sweep, trials: list[tuple], executor: ParallelExecutor, runs_root: str | None = None) -> dict[tuple, dict]:
     """Solve distinct trials in parallel (about four pieces per worker); returns trial -> row."""
     if not trials:
         return {}
@@ -246,7 +248,7 @@ def _solve(sweep, trials: list[tuple], executor: ParallelExecutor) -> dict[tuple
     jobs = max(1, executor.execution.jobs)
     size = max(1, math.ceil(len(trials) / (4 * jobs)))
     pieces = [list(range(i, min(len(trials), i + size))) for i in range(0, len(trials), size)]
-    results = executor.map(chunks.point_task, [(sweep.command, sweep.base_raw, [overrides[i] for i in piece])
+    results = executor.map(chunks.point_task, [(sweep.command, sweep.base_raw, [overrides[i] for i in piece], runs_root)
                                                for piece in pieces])
     out = {}
     for piece, rows in zip(pieces, results):

@@ -28,7 +28,7 @@ POINT_CHUNKS_MIN = 256
 
 
 def compute_points(sweep, partial: Path, metadata: dict, executor: ParallelExecutor,
-                   progress: Progress) -> chunks.SweepPoints:
+                   progress: Progress, runs_root: str | None = None) -> chunks.SweepPoints:
     """Every point of a sweep with axes, the chunks already in `partial` taken as they are.
 
     Parameters
@@ -41,6 +41,8 @@ def compute_points(sweep, partial: Path, metadata: dict, executor: ParallelExecu
         The run's table metadata (engine.store.run_metadata), written into every chunk file.
     executor : ParallelExecutor
     progress : callable
+    runs_root : str, optional
+        The run store, for the model's prepare hook (chunks.point_task).
 
     Returns
     -------
@@ -66,7 +68,7 @@ def compute_points(sweep, partial: Path, metadata: dict, executor: ParallelExecu
         task, arguments = chunks.block_task, [(sweep.command, plan, columns) for columns in values]
     else:
         task = chunks.point_task
-        arguments = [(sweep.command, sweep.base_raw, chunks.point_overrides(sweep, columns, stop - start))
+        arguments = [(sweep.command, sweep.base_raw, chunks.point_overrides(sweep, columns, stop - start), runs_root)
                      for (_, start, stop), columns in zip(todo, values)]
     bar = progress_bar(what="afms sweep", unit="point", total=n, initial=cached, enabled=progress is not quiet)
     try:
@@ -74,7 +76,8 @@ def compute_points(sweep, partial: Path, metadata: dict, executor: ParallelExecu
             (index, start, stop), columns = todo[i], values[i]
             if isinstance(rows, chunks.BlockFailure):  # isolate the failing points: this chunk one case at a time
                 progress(f"block route failed on points {start}-{stop - 1} ({rows.message}); solving them one at a time")
-                rows = chunks.point_task(sweep.command, sweep.base_raw, chunks.point_overrides(sweep, columns, stop - start))
+                rows = chunks.point_task(sweep.command, sweep.base_raw, chunks.point_overrides(sweep, columns, stop - start),
+                                         runs_root)
             table = chunks.chunk_table(sweep, start, stop, columns, rows)
             write_arrow_table(partial / chunk_name(index), table, metadata)
             bar.update(stop - start)

@@ -135,9 +135,9 @@ def compute(loaded: LoadedSweep, context: RunContext) -> Outcome:
         if sweep.optimisation is not None:
             from afms_cli.workflows.sweep.optimise import optimise  # imported here: a cached answer skips its pyarrow
 
-            points = optimise(sweep, partial, metadata, executor, progress)
+            points = optimise(sweep, partial, metadata, executor, progress, str(store.root))
         else:
-            points = compute_points(sweep, partial, metadata, executor, progress)
+            points = compute_points(sweep, partial, metadata, executor, progress, str(store.root))
     points.timing = {"jobs": execution.jobs if execution.backend == "loky" else None, "backend": execution.backend,
                      "points_s": time.perf_counter() - started}
     context.after_commit.append(lambda final: atomic_write_text(_points_index(store, points_key), final.name))
