@@ -111,11 +111,13 @@ fsi2d-studies:
 # (each FSI run is a bar2d run in runs/, so a stopped target resumes). `make reproduce-k` prints the tables.
 fsi2d-k:
 	$(AFMS) fitk configs/fsi2d/fig4-9.yaml
+	$(AFMS) fitk configs/fsi2d/fig4-9-in_plane.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-10.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-11.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-12.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-13.yaml
 	$(AFMS) fitk configs/fsi2d/sec4-7.yaml
+	$(AFMS) fitk configs/fsi2d/k-claims.yaml
 	$(AFMS) fitk configs/fsi2d/k-domain-1x.yaml
 	$(AFMS) fitk configs/fsi2d/k-domain-2x.yaml
 	$(AFMS) fitk configs/fsi2d/k-domain-4x.yaml

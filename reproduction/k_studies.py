@@ -19,6 +19,8 @@ from afms_cli import api  # noqa: E402
 
 FITS = REPO / "configs" / "fsi2d"
 STUDIES = ("fig4-9", "fig4-10", "fig4-11", "fig4-12", "fig4-13")
+#: The same FSI runs refitted under the other convention (no published formula holds for it).
+OTHER_CONVENTION = ("fig4-9-in_plane",)
 
 
 def formula(coefficients: dict, uncertainty: dict | None = None, digits: int = 4) -> str:
@@ -54,6 +56,23 @@ def studies(runs: str) -> None:
         print()
 
 
+def other_convention(runs: str) -> None:
+    for name in OTHER_CONVENTION:
+        run = api.fitk(FITS / f"{name}.yaml", runs_root=runs)
+        for regression in run.result["regression"]:
+            print(f"{regression['name']}: {formula(regression['coefficients'], regression['uncertainty'])}, "
+                  f"R^2 = {regression['r_squared']:.4f}")
+        print("; ".join(f"{fit['case']} K = {fit['K']:.4f}" for fit in run.result["fits"]))
+        print()
+
+
+def claims(runs: str) -> None:
+    run = api.fitk(FITS / "k-claims.yaml", runs_root=runs)
+    print("y0a and eta (Sec 4.2 strip): " + "; ".join(
+        f"{fit['case']} K = {fit['K']:.4f} (V_FSI {fit['V_fsi_um_s']:.1f} um/s)" for fit in run.result["fits"]))
+    print()
+
+
 def verification(runs: str) -> None:
     run = api.fitk(FITS / "sec4-7.yaml", runs_root=runs)
     print("| Sec 4.7 swimmer | K (ours) | V_FSI (um/s) | max error / L, periods 20-25 | max error / L, 40 periods |")
@@ -82,6 +101,8 @@ def main() -> None:
     parser.add_argument("--runs", default="runs", help="the run store (default runs/)")
     runs = parser.parse_args().runs
     studies(runs)
+    other_convention(runs)
+    claims(runs)
     verification(runs)
     references(runs)
 

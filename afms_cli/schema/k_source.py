@@ -30,6 +30,9 @@ REFERENCE_MODELS = ("stokes2d", "sbt3d")
 K_LIMITS = (-100.0, 1000.0)
 #: What a K reference's tolerance on |V_CRFT / V_reference - 1| defaults to.
 DEFAULT_K_V_RTOL = 1e-4
+#: Case paths a reference's `set` may not change: the reference is the same swimmer, driven the same way, over
+#: the same periods (its V is read over the CRFT case's window).
+FORBIDDEN_SET_PREFIXES = ("drag", "actuation", "numerics.periods", "numerics.velocity_periods")
 #: The keys of a reference's drag that it may not set (the model is `from`; K is what is calibrated).
 FORBIDDEN_DRAG_KEYS = ("model", "K", "c_par", "c_perp", "K_source")
 
@@ -55,6 +58,9 @@ class ReferenceModel(Section):
         for path in self.set:
             if path.split(".")[0] == "drag":
                 raise ValueError(f"set.{path}: the reference's drag settings go in drag, not set")
+            if any(path == prefix or path.startswith(prefix + ".") for prefix in FORBIDDEN_SET_PREFIXES[1:]):
+                raise ValueError(f"set.{path}: the reference is the same swimmer, driven the same way over the same "
+                                 "periods as the CRFT case (K matches their V over its window); change it in the case")
         return self
 
     @model_serializer(mode="wrap")

@@ -1,7 +1,7 @@
 title: "Fig 4-10 with afms's own 2D FSI: K(alpha) of the uniform flagellum with a disc head, R_H = 10 and 20 um, W_z = 20 and 40 um"
 # Table 4-1 rows 3-6 (published: 7 alpha - 0.72, read as 70 alpha - 0.72 in REPRODUCTION.md note J; 90 alpha + 3.32;
 # 72 alpha - 0.5; 86 alpha + 3.84).
-base: k-base.yaml
+base: k-studies/base.yaml
 fsi:
   table: k-studies/fig4-10.csv
   columns: {head: head.shape, RH_um: head.radius, L_um: flagellum.length, Wy0_um: flagellum.width,

@@ -1,6 +1,6 @@
 title: "Fig 4-11 with afms's own 2D FSI: K(alpha) at L = 400 um, R_H = W_z = 20 um"
 # Table 4-1 row 7 (published: K = 39.27 alpha + 3.854), alpha = W_y / L = 0.05-0.1.
-base: k-base.yaml
+base: k-studies/base.yaml
 fsi:
   table: k-studies/fig4-11.csv
   columns: {head: head.shape, RH_um: head.radius, L_um: flagellum.length, Wy0_um: flagellum.width,

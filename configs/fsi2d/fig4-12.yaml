@@ -2,7 +2,7 @@ title: "Fig 4-12 with afms's own 2D FSI: effective K and the direct-K error of t
 # Table 4-1 row 8 (published: effective K = -1.29 lambda + 6.43; direct-K V error about 12 % for lambda > 0.2, RFT
 # over 90 %). The direct-K method gives each bar Table 4-1's K = 72 alpha - 0.5 (L = 200 um, R_H = W_z = 20 um) at
 # its own slenderness, as configs/fsi/fig4-12.yaml; mode per_bar also fits the effective K of each row.
-base: k-base.yaml
+base: k-studies/base.yaml
 fsi:
   table: k-studies/fig4-12.csv
   columns: {head: head.shape, RH_um: head.radius, L_um: flagellum.length, Wy0_um: flagellum.width,

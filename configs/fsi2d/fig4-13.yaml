@@ -1,7 +1,7 @@
 title: "Fig 4-13 with afms's own 2D FSI: K(beta), beta = mu f / E through f, E and mu"
 # Table 4-1 rows 9-11 (published: three rational forms in beta x 1e6); the thesis: the three collapse onto one
 # curve for beta = 5-20 (x 1e-6) and part above 20, f leaning upwards.
-base: k-base.yaml
+base: k-studies/base.yaml
 fsi:
   table: k-studies/fig4-13.csv
   columns: {head: head.shape, RH_um: head.radius, L_um: flagellum.length, Wy0_um: flagellum.width,

@@ -1,7 +1,7 @@
 title: "Fig 4-9 with afms's own 2D FSI: K(alpha) of the uniform headless flagellum, W_z = 20 and 40 um"
 # Table 4-1 rows 1-2 (published: K = -104 alpha + 6.08 and -204 alpha + 15.32). Ten FSI runs, then CRFT's K
 # for each (second moment out_of_plane, the thesis's convention), regressed on alpha beside the published form.
-base: k-base.yaml
+base: k-studies/base.yaml
 fsi:
   table: k-studies/fig4-9.csv
   columns: {head: head.shape, RH_um: head.radius, L_um: flagellum.length, Wy0_um: flagellum.width,

@@ -1,7 +1,7 @@
 title: "K of the Sec 4.2 swimmers and one row of each Table 4-1 study against afms's 2D FSI in a 4x box"
 # The thesis's 2000 x 500 um box times 4 (no-slip walls; wall spacing scaled with the box, as
 # configs/fsi2d/studies/domain.yaml). A 2D K holds for its box: compare k-domain-1x/2x/4x.yaml and k-sbt3d.yaml.
-base: k-base.yaml
+base: k-studies/base.yaml
 fsi:
   table: k-studies/reference-rows.csv
   columns: {head: head.shape, RH_um: head.radius, L_um: flagellum.length, Wy0_um: flagellum.width,

@@ -1,7 +1,7 @@
 title: "Sec 4.7 with afms's own 2D FSI: CRFT against the FSI trajectories of the three verification swimmers over 40 periods"
 # Figs 4-14 to 4-19: the head's position error |r_CRFT - r_FSI| / L over periods 20-25 and over 40 periods, with
 # the K fitted to V_ave over periods 20-25 (the thesis: K = 3.2, 6.3, 5.2 within 5 % in V; errors below 4 % of L).
-base: k-base.yaml
+base: k-studies/base.yaml
 fsi:
   table: k-studies/sec4-7.csv
   columns: {head: head.shape, RH_um: head.radius, L_um: flagellum.length, Wy0_um: flagellum.width,

@@ -575,6 +575,10 @@ class Bar2DCase(RederivesMaterial, Section):
         if not isinstance(self.drag.K, KFromModel):
             return self
         reference = self.drag.K
+        motion = self.actuation.head_motion
+        if motion is not None and getattr(motion, "tethered", False):
+            raise ValueError(f"drag.K (from {reference.source}): a held root does not swim, and K is matched to the "
+                             "swimming velocity; remove tethered or give K")
         try:
             type(self).model_validate(reference_case_of(self, reference), context={"point": True})
         except ValueError as error:  # pydantic's ValidationError is a ValueError

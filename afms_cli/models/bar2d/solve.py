@@ -41,13 +41,14 @@ from afms_cli.models.bar2d.validity import validity
 from afms_cli.models.base import PointResult, naming_the_case
 from afms_cli.physics import bar_joint
 from afms_cli.schema.k_formula import KFormula
+from afms_cli.schema.k_source import KFromModel
 
 
 def case_label(case: Bar2DCase) -> str:
     """A one-line description of a case's parameters, for error messages ('N=20, L=... m, ..., drag crft K=5.2')."""
     fl, m, d = case.flagellum, case.material, case.drag
     K = f"{d.K.form} K({d.K.x}) {d.K.name or ''}".rstrip() if isinstance(d.K, KFormula) else d.K
-    K = f"from {d.K.source}" if hasattr(d.K, "source") else K
+    K = f"from {d.K.source}" if isinstance(d.K, KFromModel) else K
     drag = f"crft K={K}" if d.model == "crft" else d.model
     stiffness = f"E={m.youngs_modulus:g} Pa" if fl.bending_stiffness is None else f"EI={fl.bending_stiffness:g} N m^2"
     return (f"N={case.numerics.bars}, L={fl.length:g} m, W_y0={fl.width:g} m, lambda={fl.taper:g}, "

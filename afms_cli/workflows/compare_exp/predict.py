@@ -79,9 +79,14 @@ def validated_case(command: str, raw: dict):
 
     model_cls = case_model(command)
     try:
-        return model_cls.model_validate(raw, context=POINT_CONTEXT)
+        case = model_cls.model_validate(raw, context=POINT_CONTEXT)
     except ValidationError as error:
         raise CaseError(format_validation_error(error, model_cls=model_cls)) from None
+    K = getattr(getattr(case, "drag", None), "K", None)
+    if getattr(K, "source", None) in ("stokes2d", "sbt3d") and not hasattr(K, "form"):
+        raise CaseError(f"drag.K: {{from: {K.source}}} is calibrated by afms bar2d, sweep and steer; compare-exp takes "
+                        "a K value: run the case with afms bar2d and use its drag.K")
+    return case
 
 
 def predict(command: str, case_json: dict, measured_speed: float | None = None) -> dict:

@@ -167,6 +167,12 @@ def _load_fit(raw: dict, folder: Path) -> LoadedFit:
             published[item.name] = KFormula.model_validate(chosen).model_dump(mode="json")
         except ValidationError as error:
             raise CaseError(format_validation_error(error, prefix=f"regression[{i}].published", model_cls=KFormula)) from None
+        if published[item.name]["x"] == "beta":
+            stiff = [row.label for row in rows if "bending_stiffness" in row.case_json["flagellum"]
+                     and (item.rows is None or row.label in item.rows)]
+            if stiff:
+                raise CaseError(f"regression[{i}].published: {published[item.name]['name']} is in beta = mu f / E, and "
+                                f"case {stiff[0]!r} gives flagellum.bending_stiffness instead of material.youngs_modulus")
         convention = published[item.name].get("second_moment")
         for row in rows:
             flagellum = row.case_json["flagellum"]
@@ -298,6 +304,11 @@ def _rows(spec, folder: Path, base_normal: dict, model_cls) -> list[FitRow]:
                             "its actuation")
     table_path = referenced_path(fsi.table, folder)
     solved = fsi.model.source if fsi.model is not None else None
+    if fsi.model is not None:
+        overlap = sorted(set(fsi.model.set) & set(fsi.columns.values()))
+        if overlap:
+            raise CaseError(f"fsi.model.set.{overlap[0]}: a column of the FSI table sets it for each row; the "
+                            "reference is the row's own swimmer")
     table = read_fsi_table(table_path, fsi.columns, fsi.ignore_columns, solved)
     chosen = table.rows
     if fsi.rows is not None:

@@ -42,26 +42,31 @@ def solve_reference(case_json: dict, runs_root: str) -> dict:
     -------
     dict
         key, run (folder relative to runs_root), cached, V_ave_um_s, F_a_N, y0a_um, periods,
-        hydrodynamics (the reference's settings, from its summary), t_s (n,), x_m (n,), y_m (n,).
+        hydrodynamics (the reference's settings, from its summary), t_s (n,), x_m (n,), y_m (n,), and
+        solve_s (this call's wall time, s: the solve, or reading it from the store).
 
     Raises
     ------
     SolverError
         The reference solve failed (its own message, naming the case).
     """
+    import time
+
     import numpy as np
 
     from afms_cli.engine.pipeline import execute
     from afms_cli.engine.store import read_table
 
+    started = time.perf_counter()
     run = execute("bar2d", case_json, runs_root=runs_root)
+    solve_s = time.perf_counter() - started
     result = run.summary["result"]
     path = read_table(Path(run.run_dir) / "trajectory.parquet")
     return {"key": run.case_hash, "run": f"bar2d/{run.case_hash}", "cached": run.cached, "V_ave_um_s": result["V_ave_um_s"],
             "F_a_N": result["F_a_N"], "y0a_um": result["y0a_um"], "periods": result["periods"],
             "drag": case_json["drag"]["model"], "hydrodynamics": result.get("hydrodynamics"),
             "t_s": np.asarray(path["t_s"], float), "x_m": np.asarray(path["x_um"], float) * 1e-6,
-            "y_m": np.asarray(path["y_um"], float) * 1e-6}
+            "y_m": np.asarray(path["y_um"], float) * 1e-6, "solve_s": solve_s}
 
 
 def solve_references(cases: list[dict], runs_root: str | Path, execution, progress: Callable[[str], None],
@@ -111,6 +116,9 @@ def reference_velocity(answer: dict, window: tuple[float, float], frequency: flo
     """V_ave (m/s) of a reference's head path between two times in periods (Sec 4.5's V_ave)."""
     from afms_cli.physics.k_formulas import window_velocity
 
+    if answer["t_s"][-1] < window[1] / frequency * (1 - 1e-9):
+        raise SolverError(f"the reference {answer['run']} ends at t = {answer['t_s'][-1]:.6g} s, before period "
+                          f"{window[1]:g} of the compared window")
     speed, _ = window_velocity(answer["t_s"], answer["x_m"], answer["y_m"], window[0] / frequency, window[1] / frequency)
     return speed
 
@@ -179,6 +187,9 @@ def calibrated_case(case, answer: dict, runs_root: str | Path, progress: Callabl
         fitted = json.loads(stored.read_text())
     else:
         V_reference = reference_velocity(answer, window, case.actuation.frequency)
+        if not V_reference > 0:
+            raise SolverError(f"drag.K (from {reference.source}): the reference does not move over periods "
+                              f"{window[0]:g}-{window[1]:g} ({answer['run']}); K is matched to a speed [{case_label(case)}]")
         try:
             fitted = _fit(case, V_reference, window, search)
         except AfmsError as error:

@@ -123,7 +123,12 @@ def _fit_row(case, V_fsi: float, window, fit: dict, K_start: float, formula: dic
     for name, item in published.items():  # the consequence of a published K: CRFT's V error against this FSI
         K_bars = fitk.direct_K(case, KFormula.model_validate(item))
         K_value = float(K_bars[0]) if np.ptp(K_bars) == 0 else K_bars
-        V = curve(K_value, "published")
+        try:
+            V = curve(K_value, "published")
+        except SolverError as error:  # a comparison: say so, keep the fit
+            answer["published"][name] = {"K": float(np.mean(K_bars)), "V_model_um_s": None, "rel_error": None}
+            answer["warnings"].append({"bound": "published_K_failed", "message": f"{name} (K = {np.mean(K_bars):.4g}): {error}"})
+            continue
         answer["published"][name] = {"K": float(np.mean(K_bars)), "V_model_um_s": V * 1e6, "rel_error": V / V_fsi - 1.0}
     if scan is not None:
         first, last = scan["K"]

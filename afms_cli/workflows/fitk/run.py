@@ -82,18 +82,23 @@ def compute(loaded: LoadedFit, context) -> Outcome:
     texts = {}
     if any(row.reference is not None for row in loaded.rows):  # fsi.model: the FSI rows solved by afms first
         execution = Execution(jobs=jobs, backend=options.get("backend", "loky"), scheduler=options.get("scheduler"))
-        loaded = solved_rows(loaded, context.store.root, execution, context.progress)
+        loaded, row_seconds = solved_rows(loaded, context.store.root, execution, context.progress)
         texts.update(fsi_files(loaded))
+    else:
+        row_seconds = []
     solved_s = time.perf_counter() - started
     outcome = compute_fit(loaded, jobs, context.progress, context.partial())  # each fitted row, kept until committed
     outcome["result"]["timing"] = {"jobs": jobs, "fsi_s": solved_s, "fit_s": time.perf_counter() - started - solved_s}
+    if row_seconds:  # each reference's wall time (a solve, or a read from the store): how the FSI part scales
+        outcome["result"]["timing"]["fsi_rows_s"] = row_seconds
     if outcome["formulas"]:
         texts[REGRESSION_FILE] = yaml.safe_dump({"afms": "k-formulas", "formulas": outcome["formulas"]}, sort_keys=False)
     return Outcome(result=outcome["result"], tables=outcome["tables"], warnings=outcome["warnings"], texts=texts)
 
 
-def solved_rows(loaded: LoadedFit, runs_root, execution, progress: Callable[[str], None]) -> LoadedFit:
-    """The fit with its fsi.model rows solved (workflows.fitk.reference): each row's V_fsi and head series.
+def solved_rows(loaded: LoadedFit, runs_root, execution, progress: Callable[[str], None]) -> tuple[LoadedFit, list]:
+    """The fit with its fsi.model rows solved (workflows.fitk.reference): each row's V_fsi and head series,
+    and each distinct reference's wall time (s).
 
     Each reference is a bar2d run in the run store, so a fit that is stopped resumes from the rows solved,
     and rows shared with other fits or cases are solved once.
@@ -127,7 +132,8 @@ def solved_rows(loaded: LoadedFit, runs_root, execution, progress: Callable[[str
         trajectory = Trajectory(Path(answer["run"]), answer["t_s"], np.column_stack([answer["x_m"], answer["y_m"]]))
         solved[row.label] = replace(row, V_fsi=V, trajectory=trajectory,
                                     fsi_source=reference_report(answer, settings) | {"V_window_um_s": V * 1e6})
-    return replace(loaded, rows=[solved.get(row.label, row) for row in loaded.rows])
+    seconds = list({answer["key"]: answer["solve_s"] for answer in answers}.values())
+    return replace(loaded, rows=[solved.get(row.label, row) for row in loaded.rows]), seconds
 
 
 def fsi_files(loaded: LoadedFit) -> dict[str, str]:
@@ -165,8 +171,13 @@ def fsi_files(loaded: LoadedFit) -> dict[str, str]:
              "fsi": {"table": "fsi.csv", "columns": dict(spec.fsi.columns), "ignore_columns": ["Fa_uN"],
                      **({"velocity_periods": list(spec.fsi.velocity_periods)} if spec.fsi.velocity_periods else {})},
              "fit": spec.fit.model_dump(mode="json", exclude_none=True, exclude={"K_formula"}),
-             "regression": [item.model_dump(mode="json", exclude_none=True) for item in spec.regression
-                            if item.points == "fits"]}
+             "regression": [item.model_dump(mode="json", exclude_none=True, exclude={"published"})
+                            | ({"published": {"from": "fsi-published.yaml", "name": item.name}}
+                               if item.name in loaded.published else {})
+                            for item in spec.regression if item.points == "fits"]}
+    if loaded.published:  # the published formulas, copied beside the refit file (their own file's path is not)
+        texts["fsi-published.yaml"] = yaml.safe_dump({"afms": "k-formulas", "formulas": [
+            {**formula, "name": name} for name, formula in loaded.published.items()]}, sort_keys=False)
     if spec.fit.K_formula is not None:
         refit["fit"]["mode"] = "per_case"
     texts["fsi-refit.yaml"] = yaml.safe_dump(refit, sort_keys=False)
@@ -324,7 +335,7 @@ def _regressions(loaded: LoadedFit, answers: list[dict]):
 def _published_entry(formula: dict, name: str, answers: list[dict]) -> dict:
     """A published formula beside the fitted one: its coefficients, and per row its K and CRFT's V error with it."""
     rows = [{"case": answer["case"], **answer["published"][name]} for answer in answers if name in answer.get("published", {})]
-    errors = [abs(row["rel_error"]) for row in rows]
+    errors = [abs(row["rel_error"]) for row in rows if row["rel_error"] is not None]
     return {"name": formula.get("name"), "form": formula["form"], "coefficients": formula["coefficients"],
             "second_moment": formula.get("second_moment"), "source": formula.get("source"), "rows": rows,
             "max_abs_rel_error": max(errors) if errors else None}

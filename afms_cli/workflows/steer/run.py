@@ -100,7 +100,10 @@ def load_steer(source: str | Path | dict) -> LoadedSteer:
     # flow, initial and numerics are in the swimmer's normalised case (its periods set by the steering)
     identity = spec.model_dump(mode="json", exclude_none=True, exclude={"title", "flow", "initial", "numerics"})
     identity["swimmer"] = swimmer_case(spec, swimmer).model_dump(mode="json", exclude_none=True)
-    return LoadedSteer(spec, swimmer, identity, calibration=_calibration_case(swimmer, given, origin))
+    calibration = _calibration_case(swimmer, given, origin)
+    if calibration is not None:  # the K depends on the swimmer's own actuation and numerics: part of the key
+        identity["calibration"] = calibration.model_dump(mode="json", exclude_none=True)
+    return LoadedSteer(spec, swimmer, identity, calibration=calibration)
 
 
 def _calibration_case(swimmer, given: dict, origin: str | None):

@@ -69,9 +69,9 @@ def test_k_on_demand_reproduces_its_reference(calibrated):
     assert source["from"] == "stokes2d" and source["converged"]
     assert source["hydrodynamics"]["walls"] == "no_slip" and source["hydrodynamics"]["domain_um"] == [2000.0, 500.0]
     # the search stops when |V_CRFT / V_ref - 1| < v_rtol. The run solves its amplitude again (to v_rtol / 4, as
-    # the search did, so V ~ y0a^2 moves by v_rtol / 2 at most): its V is within 1.5 v_rtol of the reference's
+    # the search did: two amplitudes within v_rtol / 4 each move V ~ y0a^2 by v_rtol at most): within 2 v_rtol
     assert abs(source["V_model_um_s"] / source["V_reference_um_s"] - 1) < V_RTOL
-    assert abs(first.summary["result"]["V_ave_um_s"] / source["V_reference_um_s"] - 1) < 1.5 * V_RTOL
+    assert abs(first.summary["result"]["V_ave_um_s"] / source["V_reference_um_s"] - 1) < 2 * V_RTOL
     assert source["target_rtol"] == V_RTOL / 4
     assert drag["second_moment"] == "out_of_plane" and source["settings"]["second_moment"] == "in_plane"
 
@@ -130,7 +130,8 @@ def test_a_dask_cluster_gives_the_local_fit(tmp_path):
     distributed = pytest.importorskip("distributed")
     spec = fit_file(tmp_path, "case,Wy0_um\nsec4-2,12\n")
     local = api.fitk(spec, runs_root=tmp_path / "local", jobs=1)
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+    # a worker process: the reference's arguments and answer are pickled to it and back
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         remote = api.fitk(spec, runs_root=tmp_path / "dask", backend="dask", scheduler=cluster.scheduler_address)
     assert remote.result["fits"][0]["fsi_source"]["V_ave_um_s"] == local.result["fits"][0]["fsi_source"]["V_ave_um_s"]
     assert remote.result["fits"][0]["K"] == local.result["fits"][0]["K"]
@@ -174,6 +175,9 @@ def test_a_row_the_2d_model_cannot_represent_is_refused(tmp_path, app):
     (lambda c: c["drag"]["K"].update({"from": "sbt3d", "drag": {}}) or c.update(
         head={"shape": "cylinder", "radius": "10 um"}), "a 3D head is a sphere"),
     (lambda c: c["drag"]["K"]["drag"].update(spacing="30 um"), "spacing"),
+    (lambda c: c["drag"]["K"].update(set={"actuation.frequency": "2000 Hz"}), "the same swimmer, driven the same way"),
+    (lambda c: c["actuation"].update(head_motion={"y0a": "20 um", "tethered": True}, force_y="0 N", target_y0a=None)
+     or c["actuation"].pop("target_y0a"), "a held root does not swim"),
 ])
 def test_bad_k_references_are_refused(tmp_path, app, change, expected):
     case = on_demand()
