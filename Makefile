@@ -2,7 +2,7 @@
 PYTHON ?= python3
 AFMS ?= afms
 
-.PHONY: install test test-slow chapter3 reproduce3 chapter4 reproduce4 chapter5 reproduce5 fsi2d fsi2d-studies fsi2d-k reproduce-k sbt3d bench clean-runs
+.PHONY: install test test-slow chapter3 reproduce3 chapter4 reproduce4 chapter5 reproduce5 fsi2d fsi2d-studies fsi2d-k fsi2d-k-long reproduce-k sbt3d bench clean-runs
 
 install:
 	$(PYTHON) -m pip install -e '.[test]'
@@ -107,13 +107,12 @@ fsi2d-studies:
 	$(AFMS) sweep configs/fsi2d/studies/bars.yaml
 
 # REPRODUCTION.md's issue #18: Chapter 4's K studies with afms's own FSI (Figs 4-9 to 4-13, Sec 4.7), K against the
-# 2D box (1x, 2x, 4x) and against the 3D model, and K on demand; about 100 FSI runs, 80 minutes on two workers
+# 2D box (1x, 2x, 4x) and against the 3D model, and K on demand; about 100 FSI runs, about an hour on two workers
 # (each FSI run is a bar2d run in runs/, so a stopped target resumes). `make reproduce-k` prints the tables.
 fsi2d-k:
 	$(AFMS) fitk configs/fsi2d/fig4-9.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-9-in_plane.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-10.yaml
-	$(AFMS) fitk configs/fsi2d/fig4-11.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-12.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-13.yaml
 	$(AFMS) fitk configs/fsi2d/sec4-7.yaml
@@ -122,7 +121,13 @@ fsi2d-k:
 	$(AFMS) fitk configs/fsi2d/k-domain-2x.yaml
 	$(AFMS) fitk configs/fsi2d/k-domain-4x.yaml
 	$(AFMS) fitk configs/fsi2d/k-sbt3d.yaml
+	$(AFMS) fitk configs/fsi2d/k-length-sbt3d.yaml
 	$(AFMS) bar2d configs/fsi2d/k-on-demand.yaml
+
+# Fig 4-11 (L = 400 um) with afms's FSI: hours on this machine (one 400 um run at 4.8 mm/s costs 0.36 s per
+# evaluation of its 2D resistance, 40 times the Sec 4.2 strip's; REPRODUCTION.md note O). Not in fsi2d-k.
+fsi2d-k-long:
+	$(AFMS) fitk configs/fsi2d/fig4-11.yaml
 
 reproduce-k: fsi2d-k
 	$(PYTHON) reproduction/k_studies.py

@@ -18,7 +18,7 @@ sys.path.insert(0, str(REPO))
 from afms_cli import api  # noqa: E402
 
 FITS = REPO / "configs" / "fsi2d"
-STUDIES = ("fig4-9", "fig4-10", "fig4-11", "fig4-12", "fig4-13")
+STUDIES = ("fig4-9", "fig4-10", "fig4-12", "fig4-13")  # fig4-11: make fsi2d-k-long (hours)
 #: The same FSI runs refitted under the other convention (no published formula holds for it).
 OTHER_CONVENTION = ("fig4-9-in_plane",)
 
@@ -73,6 +73,13 @@ def claims(runs: str) -> None:
     print()
 
 
+def length(runs: str) -> None:
+    run = api.fitk(FITS / "k-length-sbt3d.yaml", runs_root=runs)
+    print("K against 3D at L = 200 and 400 um: " + "; ".join(
+        f"{fit['case']} K = {fit['K']:.4f} (V_3D {fit['V_fsi_um_s']:.1f} um/s)" for fit in run.result["fits"]))
+    print()
+
+
 def verification(runs: str) -> None:
     run = api.fitk(FITS / "sec4-7.yaml", runs_root=runs)
     print("| Sec 4.7 swimmer | K (ours) | V_FSI (um/s) | max error / L, periods 20-25 | max error / L, 40 periods |")
@@ -103,6 +110,7 @@ def main() -> None:
     studies(runs)
     other_convention(runs)
     claims(runs)
+    length(runs)
     verification(runs)
     references(runs)
 

@@ -1,5 +1,8 @@
 title: "Fig 4-11 with afms's own 2D FSI: K(alpha) at L = 400 um, R_H = W_z = 20 um"
-# Table 4-1 row 7 (published: K = 39.27 alpha + 3.854), alpha = W_y / L = 0.05-0.1.
+# Table 4-1 row 7 (published: K = 39.27 alpha + 3.854), alpha = W_y / L = 0.05-0.1, the 2D FSI at h = 4 um (+0.67 %
+# in V for the Sec 4.2 strip, issue #16; W_y >= 20 um here). `make fsi2d-k-long`: hours on 2 cores. A 400 um strip
+# with its head swims at about 4.8 mm/s and one period costs 96 s at h = 4 um (0.36 s per evaluation of its 2D
+# resistance, 40 times the Sec 4.2 strip's); the F_a solve needs several 25-period integrations (REPRODUCTION.md note O).
 base: k-studies/base.yaml
 fsi:
   table: k-studies/fig4-11.csv
@@ -8,12 +11,12 @@ fsi:
             E_MPa: material.youngs_modulus, mu_Pa_s: fluid.viscosity}
   model:                # afms's 2D FSI (REPRODUCTION.md, issue #16): h = 2 um with Richardson, no-slip box
     from: stokes2d
-    drag: {spacing: 2 um, domain: [2000 um, 500 um], walls: no_slip, wall_spacing: 5 um, resolution_check: false}
+    drag: {spacing: 4 um, domain: [2000 um, 500 um], walls: no_slip, wall_spacing: 5 um, resolution_check: false}
     set: {numerics.rtol: 1.0e-5}
 fit: {mode: per_case, K_start: 3.0, v_rtol: 1.0e-3}   # the FSI's own accuracy is 0.35 % (h) and 0.09 % (rtol)
 regression:
   - name: fig4-11-L400-RH20-Wz20
     x: alpha
     form: linear
-    rows: [L400-a0.050, L400-a0.060, L400-a0.070, L400-a0.080, L400-a0.090, L400-a0.100]
+    rows: [L400-a0.050, L400-a0.065, L400-a0.085, L400-a0.100]
     published: {from: ../k-formulas/table4-1.yaml, name: fig4-11-L400-RH20-Wz20}

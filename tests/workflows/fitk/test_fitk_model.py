@@ -220,3 +220,13 @@ def test_steer_calibrates_on_the_swimmers_own_actuation(calibrated, runs_root):
     assert sorted((runs_root / "bar2d").iterdir()) == references  # the bar2d case's reference and calibration
     assert run.result["drag"]["K"] == first.summary["result"]["drag"]["K"]
     assert run.result["drag"]["K_source"]["run"] == first.summary["result"]["drag"]["K_source"]["run"]
+
+
+def test_k_from_sbt3d_works_like_k_from_stokes2d(tmp_path):
+    case = copy.deepcopy(SWIMMER)
+    case["drag"] = {"model": "crft", "K": {"from": "sbt3d", "v_rtol": V_RTOL, "K_start": 3.0}}
+    run = api.bar2d(case, runs_root=tmp_path)
+    source = run.summary["result"]["drag"]["K_source"]
+    assert source["from"] == "sbt3d" and source["hydrodynamics"]["wall_distance_um"] is None
+    assert abs(source["V_model_um_s"] / source["V_reference_um_s"] - 1) < V_RTOL  # the search's stopping rule
+    assert math.isfinite(run.summary["result"]["drag"]["K"]) and source["run"].startswith("bar2d/")
