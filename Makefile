@@ -2,7 +2,7 @@
 PYTHON ?= python3
 AFMS ?= afms
 
-.PHONY: install test test-slow chapter3 reproduce3 chapter4 reproduce4 chapter5 reproduce5 fsi2d fsi2d-studies fsi2d-k fsi2d-k-long reproduce-k sbt3d bench clean-runs
+.PHONY: install test test-slow chapter3 reproduce3 chapter4 reproduce4 chapter5 reproduce5 fsi2d fsi2d-studies fsi2d-k reproduce-k sbt3d bench clean-runs
 
 install:
 	$(PYTHON) -m pip install -e '.[test]'
@@ -113,6 +113,7 @@ fsi2d-k:
 	$(AFMS) fitk configs/fsi2d/fig4-9.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-9-in_plane.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-10.yaml
+	$(AFMS) fitk configs/fsi2d/fig4-11.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-12.yaml
 	$(AFMS) fitk configs/fsi2d/fig4-13.yaml
 	$(AFMS) fitk configs/fsi2d/sec4-7.yaml
@@ -123,11 +124,6 @@ fsi2d-k:
 	$(AFMS) fitk configs/fsi2d/k-sbt3d.yaml
 	$(AFMS) fitk configs/fsi2d/k-length-sbt3d.yaml
 	$(AFMS) bar2d configs/fsi2d/k-on-demand.yaml
-
-# Fig 4-11 (L = 400 um) with afms's FSI: hours on this machine (one 400 um run at 4.8 mm/s costs 0.36 s per
-# evaluation of its 2D resistance, 40 times the Sec 4.2 strip's; REPRODUCTION.md note O). Not in fsi2d-k.
-fsi2d-k-long:
-	$(AFMS) fitk configs/fsi2d/fig4-11.yaml
 
 reproduce-k: fsi2d-k
 	$(PYTHON) reproduction/k_studies.py

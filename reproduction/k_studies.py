@@ -18,7 +18,7 @@ sys.path.insert(0, str(REPO))
 from afms_cli import api  # noqa: E402
 
 FITS = REPO / "configs" / "fsi2d"
-STUDIES = ("fig4-9", "fig4-10", "fig4-12", "fig4-13")  # fig4-11: make fsi2d-k-long (hours)
+STUDIES = ("fig4-9", "fig4-10", "fig4-11", "fig4-12", "fig4-13")
 #: The same FSI runs refitted under the other convention (no published formula holds for it).
 OTHER_CONVENTION = ("fig4-9-in_plane",)
 

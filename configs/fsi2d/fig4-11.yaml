@@ -1,8 +1,6 @@
 title: "Fig 4-11 with afms's own 2D FSI: K(alpha) at L = 400 um, R_H = W_z = 20 um"
 # Table 4-1 row 7 (published: K = 39.27 alpha + 3.854), alpha = W_y / L = 0.05-0.1, the 2D FSI at h = 4 um (+0.67 %
-# in V for the Sec 4.2 strip, issue #16; W_y >= 20 um here). `make fsi2d-k-long`: hours on 2 cores. A 400 um strip
-# with its head swims at about 4.8 mm/s and one period costs 96 s at h = 4 um (0.36 s per evaluation of its 2D
-# resistance, 40 times the Sec 4.2 strip's); the F_a solve needs several 25-period integrations (REPRODUCTION.md note O).
+# in V for the Sec 4.2 strip, issue #16; W_y >= 20 um here, and a 400 um outline at h = 2 um costs 4 times more).
 base: k-studies/base.yaml
 fsi:
   table: k-studies/fig4-11.csv

@@ -270,8 +270,13 @@ class Stokes2D:
         grow = REGION_MARGIN * max(high - low) + 2.0 * s.spacing
         (cx, cy), (w, h) = s.centre, s.domain
         inner = self.contact_gap  # the region ends where a run would stop
+        bottom, top = cy - 0.5 * h + inner, cy + 0.5 * h - inner
+        # across the box at most half way to the nearer wall: nearer, no kernel of WALL_KERNEL_NODES passes its
+        # check and every evaluation falls back to the direct term (a 400 um swimmer's region grown by 0.3 of its
+        # length came within 90 um of the 500 um box's walls: 0.37 s per evaluation instead of 5 ms)
+        grow_y = min(grow, max(0.5 * min(low[1] - bottom, top - high[1]), 2.0 * s.spacing))
         region = (max(low[0] - grow, cx - 0.5 * w + inner), min(high[0] + grow, cx + 0.5 * w - inner),
-                  max(low[1] - grow, cy - 0.5 * h + inner), min(high[1] + grow, cy + 0.5 * h - inner))
+                  max(low[1] - grow_y, bottom), min(high[1] + grow_y, top))
         rng = np.random.default_rng(WALL_KERNEL_SEED)
         probe = np.column_stack([rng.uniform(region[0], region[1], WALL_KERNEL_CHECKS),
                                  rng.uniform(region[2], region[3], WALL_KERNEL_CHECKS)])

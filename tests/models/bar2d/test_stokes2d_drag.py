@@ -238,3 +238,21 @@ def test_afms_steer_takes_a_stokes2d_swimmer_with_its_magnet(tmp_path):
     swimmer["numerics"] = {"bars": 8, "velocity_periods": 1, "rtol": 1e-5}
     headings = magnet_turn(swimmer, tmp_path, "4 uN", "2e-9 A*m^2")
     assert abs(headings[1] - headings[0]) > 0.1  # degrees; the field's torque turns the body
+
+
+def test_the_wall_kernel_serves_a_long_swimmer_in_the_thesis_box():
+    """Cost guard (counts, not time): a 400 um swimmer with a head in the 2000 x 500 um box. Its kernel region,
+    grown by 0.3 of its length, once came within 90 um of the walls; no kernel passed its check there and every
+    evaluation fell back to the direct wall term (0.37 s instead of 13 ms). Across the box the region now grows at
+    most half way to the nearer wall."""
+    raw = copy.deepcopy(CHEAP)
+    raw["head"] = {"shape": "cylinder", "radius": "20 um"}
+    raw["flagellum"].update(length="400 um", width="20 um", depth="20 um")
+    raw["numerics"]["bars"] = 20
+    model = build_model(Bar2DCommandCase.model_validate(raw))
+    hydro = Stokes2D(model.hydrodynamics, model.bars, model.walls)
+    q = bar_joint.straight_state(model.bars)
+    hydro.resistance(q)
+    hydro.resistance(q + 1e-3)
+    assert hydro.counters.direct_wall_terms == 0 and hydro.counters.kernel_nodes > 0
+    assert hydro.counters.kernel_builds <= len((8, 12, 16, 24, 32))  # one region, its node counts tried once
