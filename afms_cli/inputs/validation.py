@@ -24,7 +24,8 @@ def _type_tags() -> set[str]:
         cls = stack.pop()
         names.add(cls.__name__)
         stack.extend(cls.__subclasses__())
-    return names | {"coefficients", "prescribed", "constant", "harmonic", "scheduled"}
+    return names | {"coefficients", "prescribed", "constant", "harmonic", "scheduled",
+                    "K_number", "K_per_bar", "K_formula", "K_from_model"}  # drag.K's kinds (models.bar2d.case)
 
 
 _TYPE_TOKEN = re.compile(r"^(int|float|str|bool|none|literal\[.*\]|function-.*|list\[.*\]|dict\[.*\]|union\[.*\])$")

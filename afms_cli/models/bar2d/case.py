@@ -157,16 +157,16 @@ SBT3D_MAX_LINE_POINTS_WALL = 1500
 def _k_kind(value: Any) -> str:
     """Which kind of drag.K a value is: a number, one per bar, a formula, or a reference model."""
     if isinstance(value, KFromModel) or is_model_reference(value):
-        return "model"
+        return "K_from_model"
     if isinstance(value, (dict, KFormula)):
-        return "formula"
-    return "per_bar" if isinstance(value, list) else "number"
+        return "K_formula"
+    return "K_per_bar" if isinstance(value, list) else "K_number"
 
 
 #: drag.K: one value, one per bar, a Table 4-1 formula, or {from: stokes2d | sbt3d} (calibrated on demand).
 KValue = Annotated[
-    Union[Annotated[number(), Tag("number")], Annotated[list[number()], Tag("per_bar")],
-          Annotated[KFormula, Tag("formula")], Annotated[KFromModel, Tag("model")]],
+    Union[Annotated[number(), Tag("K_number")], Annotated[list[number()], Tag("K_per_bar")],
+          Annotated[KFormula, Tag("K_formula")], Annotated[KFromModel, Tag("K_from_model")]],
     Discriminator(_k_kind),
 ]
 
