@@ -33,6 +33,7 @@ from afms_cli.models.bar2d.hydrodynamics import (
 from afms_cli.models.bar2d.slender import SBT3DSpec, sbt3d_spec
 from afms_cli.physics import bar_joint, crft, k_formulas, uniform
 from afms_cli.physics.drag import rft_drag_coefficients
+from afms_cli.errors import SolverError
 from afms_cli.schema.k_formula import KFormula
 from afms_cli.schema.k_source import KFromModel
 

@@ -230,3 +230,13 @@ def test_k_from_sbt3d_works_like_k_from_stokes2d(tmp_path):
     assert source["from"] == "sbt3d" and source["hydrodynamics"]["wall_distance_um"] is None
     assert abs(source["V_model_um_s"] / source["V_reference_um_s"] - 1) < V_RTOL  # the search's stopping rule
     assert math.isfinite(run.summary["result"]["drag"]["K"]) and source["run"].startswith("bar2d/")
+
+
+def test_an_uncalibrated_case_reaching_a_solver_is_a_solver_error():
+    """Every command calibrates first; a solver handed the case as written says so (not a NameError, not NaN)."""
+    from afms_cli.errors import SolverError
+    from afms_cli.models.bar2d.case import Bar2DCase
+    from afms_cli.models.bar2d.model import build_model
+
+    with pytest.raises(SolverError, match="is calibrated by afms bar2d, sweep and steer"):
+        build_model(Bar2DCase.model_validate(on_demand()))
