@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from afms_cli.engine.parallel import Execution
+from afms_cli.engine.progress import quiet
 from afms_cli.engine.registry import COMMANDS
 from afms_cli.errors import AfmsError
 
@@ -221,7 +222,7 @@ def point_task(command: str, base_raw: dict, overrides: list[dict], runs_root: s
             continue
         try:
             if entry.prepare is not None and runs_root is not None:  # one worker: the sweep's workers are the parallelism
-                case = entry.resolve("prepare")([case], runs_root, Execution(jobs=1), _silent)[0]
+                case = entry.resolve("prepare")([case], runs_root, Execution(jobs=1), quiet)[0]
             result = solve_point(case)
         except AfmsError as error:
             rows.append({"error": str(error)})
@@ -238,10 +239,6 @@ def point_task(command: str, base_raw: dict, overrides: list[dict], runs_root: s
         row["warning_messages"] = {w.bound: w.message for w in result.warnings}
         rows.append(row)
     return rows
-
-
-def _silent(message: str) -> None:
-    return None
 
 
 def _flatten(summary: dict) -> dict:

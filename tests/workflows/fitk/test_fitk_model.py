@@ -22,18 +22,14 @@ import yaml
 from afms_cli import api
 from afms_cli.errors import CaseError
 from tests.helpers import CONFIGS, assert_refused, invoke
+from tests.models.bar2d.test_bar2d import UNIFORM_HEADLESS
 
 #: The Sec 4.2 uniform headless strip, CRFT under the thesis's convention, its head force solved for y0a = 20 um
 #: (at a fixed force CRFT cannot reach this FSI's speed at any K: a larger K also shrinks the beat).
-SWIMMER = {
-    "fluid": {"viscosity": "0.1 Pa*s"},
-    "head": {"shape": "none"},
-    "flagellum": {"length": "200 um", "section": "rectangular", "width": "12 um", "depth": "40 um",
-                  "second_moment": "out_of_plane"},
-    "material": {"youngs_modulus": "10 MPa", "viscosity": "10 Pa*s"},
-    "actuation": {"frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN", "phase": "0 deg"}, "target_y0a": "20 um"},
-    "numerics": {"bars": 8, "periods": 3, "velocity_periods": 1, "rtol": 1e-5},
-}
+SWIMMER = {**{k: v for k, v in copy.deepcopy(UNIFORM_HEADLESS).items() if k != "drag"},
+           "actuation": {"frequency": "1000 Hz", "force_y": {"amplitude": "2.7 uN", "phase": "0 deg"},
+                         "target_y0a": "20 um"},
+           "numerics": {"bars": 8, "periods": 3, "velocity_periods": 1, "rtol": 1e-5}}
 #: A cheap 2D FSI reference (the accuracy of stokes2d is tested elsewhere).
 REFERENCE = {"from": "stokes2d", "drag": {"spacing": "4 um", "wall_spacing": "8 um", "resolution_check": False}}
 V_RTOL = 1e-4
